@@ -12,6 +12,7 @@
  * or from pinion_teeth and speed_rpm.
  */
 #include "cli.h"
+#include "options.h"
 
 #include "gearrig/alloc.h"
 #include "gearrig/analysis.h"
@@ -24,12 +25,65 @@
 #include "gearrig/recording.h"
 #include "gearrig/spectrum.h"
 
-#include <getopt.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+typedef struct {
+    bool denoise, json, force_resample, schema;
+    const char *csv, *wavelet;
+    int scaling;   /* gr_spec_scaling: the index of "peak|rms|psd" */
+    int threshold; /* gr_threshold_rule: the index of "hard|soft" */
+    long orders, sidebands;
+    double speed_tol;
+    double overlap;
+    long lines;
+    gr_denoise_cfg dcfg;
+} options;
+
+/* The help texts name the defaults of spectrum.h. */
+_Static_assert((int)GR_SPECTRUM_FS_HZ == 4096 && GR_SPECTRUM_LINES == 3200, "help text");
+
+static int usage(int status);
+
+static const cli_option analyze_opts[] = {
+    {.name = "denoise", .kind = CLI_FLAG, .offset = offsetof(options, denoise),
+     .help = "also analyse the wavelet-denoised signal (\"denoised\")"},
+    {.name = "wavelet", .kind = CLI_STRING, .offset = offsetof(options, wavelet),
+     .label = "--wavelet F:N",
+     .help = "daubechies:20 (default), daubechies:4..20, haar:2, bspline:103.."},
+    {.name = "threshold", .kind = CLI_CHOICE, .offset = offsetof(options, threshold),
+     .choices = "hard|soft", .label = "--threshold R", .help = "hard (default) or soft"},
+    {.name = "orders", .kind = CLI_INT, .offset = offsetof(options, orders), .min = 1,
+     .max = GR_HARM_MAX_ORDERS, .label = "--orders K", .help = "mesh harmonics 1..K (default 5)"},
+    {.name = "sidebands", .kind = CLI_INT, .offset = offsetof(options, sidebands), .min = 0,
+     .max = GR_HARM_MAX_SIDEBANDS, .label = "--sidebands J",
+     .help = "shaft-order sidebands +-1..J of each (default 3)"},
+    {.name = "speed-tol", .kind = CLI_REAL, .offset = offsetof(options, speed_tol), .min = 0,
+     .max = 0.5, .flags = CLI_MAX_OPEN, .label = "--speed-tol F",
+     .help = "fraction the speed may be off (default 0.01)"},
+    {.name = "resample", .kind = CLI_FLAG, .offset = offsetof(options, force_resample),
+     .help = "always convert to 4096 Hz, even when the own rate would do"},
+    {.name = "overlap", .kind = CLI_REAL, .offset = offsetof(options, overlap), .min = 0,
+     .max = 0.9, .label = "--overlap F", .help = "of successive blocks, 0 to 0.9 (default 0.5)"},
+    {.name = "lines", .kind = CLI_INT, .offset = offsetof(options, lines), .min = 1,
+     .max = 1L << 24, .label = "--lines N",
+     .help = "lines shown in the CSV and the energy band (default 3200)"},
+    CLI_OPT_CSV(options, csv, "the spectrum: freq_hz, then one column per channel ('-': stdout)"),
+    {.name = "scaling", .kind = CLI_CHOICE, .offset = offsetof(options, scaling),
+     .choices = "peak|rms|psd", .label = "--scaling S",
+     .help = "CSV values: peak (default), rms, or psd (unit^2/Hz)"},
+    CLI_OPT_JSON(options, json),
+    {.name = "schema", .kind = CLI_FLAG, .offset = offsetof(options, schema),
+     .help = "list every key a sidecar may hold"},
+    {.kind = CLI_HELP_ONLY, .label = "--help, --version"},
+};
+
+static const cli_command analyze_cmd = {"analyze", analyze_opts,
+                                        sizeof analyze_opts / sizeof analyze_opts[0], usage};
 
 static int
 usage(int status)
@@ -42,35 +96,11 @@ usage(int status)
            "window, %d-point blocks at %g Hz (0.5 Hz lines, %d shown), 50 %% overlap, linear\n"
            "averaging, amplitude-corrected so that a sine of peak A reads A. A recording at\n"
            "another rate is analysed at its own rate with the same 0.5 Hz lines when fs/0.5 is\n"
-           "whole, else resampled to %g Hz (libsamplerate).\n\n"
-           "  --denoise          also analyse the wavelet-denoised signal (\"denoised\")\n"
-           "  --wavelet F:N      daubechies:20 (default), daubechies:4..20, haar:2, bspline:103..\n"
-           "  --threshold R      hard (default) or soft\n"
-           "  --orders K         mesh harmonics 1..K (default 5)\n"
-           "  --sidebands J      shaft-order sidebands +-1..J of each (default 3)\n"
-           "  --speed-tol F      fraction the speed may be off (default 0.01)\n"
-           "  --resample         always convert to %g Hz, even when the own rate would do\n"
-           "  --overlap F        of successive blocks, 0 to 0.9 (default 0.5)\n"
-           "  --lines N          lines shown in the CSV and the energy band (default %d)\n"
-           "  --csv FILE         the spectrum: freq_hz, then one column per channel ('-': stdout)\n"
-           "  --scaling S        CSV values: peak (default), rms, or psd (unit^2/Hz)\n"
-           "  --json             one JSON document on stdout\n"
-           "  --schema           list every key a sidecar may hold\n"
-           "  --help, --version\n", GR_SPECTRUM_NFFT, GR_SPECTRUM_FS_HZ, GR_SPECTRUM_LINES,
-           GR_SPECTRUM_FS_HZ, GR_SPECTRUM_FS_HZ, GR_SPECTRUM_LINES);
+           "whole, else resampled to %g Hz (libsamplerate).\n\n", GR_SPECTRUM_NFFT,
+           GR_SPECTRUM_FS_HZ, GR_SPECTRUM_LINES, GR_SPECTRUM_FS_HZ);
+    cli_opts_help(&analyze_cmd, 19);
     return CLI_EXIT_OK;
 }
-
-typedef struct {
-    bool denoise, json, force_resample, schema;
-    const char *csv;
-    gr_spec_scaling scaling;
-    gr_denoise_cfg dcfg;
-    int orders, sidebands;
-    double speed_tol;
-    double overlap;
-    long lines;
-} options;
 
 /* f_mesh and f_shaft from the sidecar's gear config and condition, or its numbers. */
 static int
@@ -340,8 +370,8 @@ analyze(const char *sidecar, const options *o)
     r.shaft_hz = r.rpm / 60.0;
     r.mesh_hz = r.teeth * r.shaft_hz;
     gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(r.mesh_hz, r.shaft_hz);
-    cfg.orders = o->orders;
-    cfg.sidebands = o->sidebands;
+    cfg.orders = (int)o->orders;
+    cfg.sidebands = (int)o->sidebands;
     cfg.speed_tol = o->speed_tol;
     cfg.denoise = o->denoise;
     cfg.dcfg = o->dcfg;
@@ -369,106 +399,26 @@ out:
 int
 cmd_analyze(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"denoise", no_argument, NULL, 'd'},
-        {"wavelet", required_argument, NULL, 'w'},
-        {"threshold", required_argument, NULL, 't'},
-        {"orders", required_argument, NULL, 'k'},
-        {"sidebands", required_argument, NULL, 'b'},
-        {"speed-tol", required_argument, NULL, 'T'},
-        {"resample", no_argument, NULL, 'r'},
-        {"overlap", required_argument, NULL, 'O'},
-        {"lines", required_argument, NULL, 'L'},
-        {"csv", required_argument, NULL, 'c'},
-        {"scaling", required_argument, NULL, 'S'},
-        {"json", no_argument, NULL, 'j'},
-        {"schema", no_argument, NULL, 's'},
-        {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, 'V'},
-        {NULL, 0, NULL, 0},
-    };
-    options o = {.scaling = GR_SPEC_AMP_PEAK, .dcfg = GR_DENOISE_DEFAULTS, .orders = 5,
-                 .sidebands = 3, .speed_tol = 0.01, .overlap = 0.5,
-                 .lines = GR_SPECTRUM_LINES};
-    int ch;
-    char *end;
-    optind = 1;
-    opterr = 0;
-    /* GNU permutation (options after the operand), ':' first so that a missing value is
-     * told apart from an unknown option. */
-    while ((ch = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
-        switch (ch) {
-        case 'd': o.denoise = true; break;
-        case 'w':
-            if (parse_wavelet(optarg, &o.dcfg) != 0)
-                return cli_usage_error("analyze", "--wavelet is FAMILY:ORDER (daubechies:20): "
-                                       "'%s'", optarg);
-            break;
-        case 't':
-            if (strcmp(optarg, "hard") == 0)
-                o.dcfg.rule = GR_THRESHOLD_HARD;
-            else if (strcmp(optarg, "soft") == 0)
-                o.dcfg.rule = GR_THRESHOLD_SOFT;
-            else
-                return cli_usage_error("analyze", "--threshold is hard or soft: '%s'", optarg);
-            break;
-        case 'k':
-            o.orders = (int)strtol(optarg, &end, 10);
-            if (*end || o.orders < 1 || o.orders > GR_HARM_MAX_ORDERS)
-                return cli_usage_error("analyze", "--orders is 1 to %d: '%s'", GR_HARM_MAX_ORDERS,
-                                       optarg);
-            break;
-        case 'b':
-            o.sidebands = (int)strtol(optarg, &end, 10);
-            if (*end || o.sidebands < 0 || o.sidebands > GR_HARM_MAX_SIDEBANDS)
-                return cli_usage_error("analyze", "--sidebands is 0 to %d: '%s'",
-                                       GR_HARM_MAX_SIDEBANDS, optarg);
-            break;
-        case 'T':
-            o.speed_tol = strtod(optarg, &end);
-            if (*end || !(o.speed_tol >= 0 && o.speed_tol < 0.5))
-                return cli_usage_error("analyze", "--speed-tol is 0 to 0.5: '%s'", optarg);
-            break;
-        case 'r': o.force_resample = true; break;
-        case 'O':
-            o.overlap = strtod(optarg, &end);
-            if (*end || !(o.overlap >= 0 && o.overlap <= 0.9))
-                return cli_usage_error("analyze", "--overlap is 0 to 0.9: '%s'", optarg);
-            break;
-        case 'L':
-            o.lines = strtol(optarg, &end, 10);
-            if (*end || o.lines < 1 || o.lines > (1L << 24))
-                return cli_usage_error("analyze", "--lines is 1 to 2^24: '%s'", optarg);
-            break;
-        case 'c': o.csv = optarg; break;
-        case 'S':
-            if (strcmp(optarg, "peak") == 0)
-                o.scaling = GR_SPEC_AMP_PEAK;
-            else if (strcmp(optarg, "rms") == 0)
-                o.scaling = GR_SPEC_AMP_RMS;
-            else if (strcmp(optarg, "psd") == 0)
-                o.scaling = GR_SPEC_PSD;
-            else
-                return cli_usage_error("analyze", "--scaling is peak, rms or psd: '%s'", optarg);
-            break;
-        case 'j': o.json = true; break;
-        case 's': o.schema = true; break;
-        case 'h': return usage(CLI_EXIT_OK);
-        case 'V': return cli_version();
-        case ':': return cli_usage_error("analyze", "option needs a value: '%s'", argv[optind - 1]);
-        default:  return cli_usage_error("analyze", "unknown option: '%s'", argv[optind - 1]);
-        }
-    }
+    options o = {.scaling = GR_SPEC_AMP_PEAK, .threshold = GR_THRESHOLD_HARD,
+                 .dcfg = GR_DENOISE_DEFAULTS, .orders = 5, .sidebands = 3, .speed_tol = 0.01,
+                 .overlap = 0.5, .lines = GR_SPECTRUM_LINES};
+    int first, st = cli_opts_parse(&analyze_cmd, argc, argv, &o, &first);
+    if (st != CLI_OPTS_GO)
+        return st;
+    if (o.wavelet && parse_wavelet(o.wavelet, &o.dcfg) != 0)
+        return cli_usage_error("analyze", "--wavelet is FAMILY:ORDER (daubechies:20): '%s'",
+                               o.wavelet);
+    o.dcfg.rule = (gr_threshold_rule)o.threshold;
     if (o.schema) {
         print_schema();
         return CLI_EXIT_OK;
     }
-    if (argc - optind != 1)
+    if (argc - first != 1)
         return usage(CLI_EXIT_USAGE);
     if (cli_check_csv("analyze", o.csv, o.json) != CLI_EXIT_OK)
         return CLI_EXIT_USAGE;
     /* An hour-long recording takes seconds: find a bad --csv folder before, not after. */
     if (cli_check_output_file(o.csv) != GR_OK)
         return cli_fail();
-    return analyze(argv[optind], &o) == GR_OK ? CLI_EXIT_OK : cli_fail();
+    return analyze(argv[first], &o) == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

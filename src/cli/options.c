@@ -1,0 +1,204 @@
+/* src/cli/options.c: table-driven option parsing for the subcommands (options.h).
+ *
+ * getopt_long does the scanning (GNU permutation, unique prefixes of long names, "--"
+ * ends the options); this file turns a command's table into getopt's, checks every value
+ * against its entry, and writes it into the command's options struct. Each value is checked
+ * as text first and as a double against the range second, so no value is ever cast before
+ * it is known to fit.
+ */
+#include "options.h"
+
+#include "cli.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_OPTS 64
+
+/* A decimal number: digits, sign, point and exponent only, so that hex, "inf", "nan" and
+ * blanks (which strtod takes) are refused as the typos they are; finite in double. */
+static bool
+parse_decimal(const char *text, double *out)
+{
+    if (!*text)
+        return false;
+    for (const char *p = text; *p; p++)
+        if (!isdigit((unsigned char)*p) && !strchr("+-.eE", *p))
+            return false;
+    char *end;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (*end || errno == ERANGE || !isfinite(v))
+        return false;
+    *out = v;
+    return true;
+}
+
+static bool
+in_range(const cli_option *o, double v)
+{
+    bool lo = (o->flags & CLI_MIN_OPEN) ? v > o->min : v >= o->min;
+    bool hi = (o->flags & CLI_MAX_OPEN) ? v < o->max : v <= o->max;
+    return lo && hi;
+}
+
+/* "hard|soft" as "hard or soft", "peak|rms|psd" as "peak, rms or psd". */
+static void
+choice_words(const char *choices, char *buf, size_t cap)
+{
+    size_t n = 0, bars = 0;
+    for (const char *p = choices; *p; p++)
+        bars += *p == '|';
+    buf[0] = '\0';
+    for (const char *p = choices; *p && n + 4 < cap; p++) {
+        if (*p != '|') {
+            buf[n++] = *p;
+            continue;
+        }
+        const char *sep = --bars ? ", " : " or ";
+        for (; *sep && n + 1 < cap; sep++)
+            buf[n++] = *sep;
+    }
+    buf[n] = '\0';
+}
+
+static int
+choice_index(const char *choices, const char *word)
+{
+    size_t wn = strlen(word);
+    int i = 0;
+    for (const char *p = choices;; i++) {
+        const char *bar = strchr(p, '|');
+        size_t n = bar ? (size_t)(bar - p) : strlen(p);
+        if (n == wn && strncmp(p, word, n) == 0)
+            return i;
+        if (!bar)
+            return -1;
+        p = bar + 1;
+    }
+}
+
+/* The value of option o as text: checked and stored at base + o->offset. */
+static int
+store(const char *cmd, const cli_option *o, const char *text, char *base)
+{
+    void *field = base + o->offset;
+    double v = 0.0;
+    switch (o->kind) {
+    case CLI_FLAG: *(bool *)field = true; return CLI_EXIT_OK;
+    case CLI_STRING: *(const char **)field = text; return CLI_EXIT_OK;
+    case CLI_CHOICE: {
+        int i = choice_index(o->choices, text);
+        if (i < 0) {
+            char words[256];
+            choice_words(o->choices, words, sizeof words);
+            return cli_usage_error(cmd, "--%s must be %s: '%s'", o->name, words, text);
+        }
+        *(int *)field = i;
+        return CLI_EXIT_OK;
+    }
+    case CLI_INT:
+        /* The range is checked on the double, so 4294967297 never reaches a cast; every
+         * range is far inside 2^53, where a double holds each whole number exactly. */
+        if (!parse_decimal(text, &v) || v != floor(v) || !in_range(o, v)) {
+            if (isinf(o->max))
+                return cli_usage_error(cmd, "--%s must be a whole number of at least %.0f: '%s'",
+                                       o->name, o->min, text);
+            return cli_usage_error(cmd, "--%s must be a whole number from %.0f to %.0f: '%s'",
+                                   o->name, o->min, o->max, text);
+        }
+        *(long *)field = (long)v;
+        return CLI_EXIT_OK;
+    case CLI_REAL:
+        if (!parse_decimal(text, &v))
+            return cli_usage_error(cmd, "--%s needs a number: '%s'", o->name, text);
+        if (!in_range(o, v))
+            return cli_usage_error(cmd, "--%s must be a number in %c%g, %g%c: '%s'", o->name,
+                                   (o->flags & CLI_MIN_OPEN) ? '(' : '[', o->min, o->max,
+                                   (o->flags & CLI_MAX_OPEN) ? ')' : ']', text);
+        *(double *)field = v;
+        return CLI_EXIT_OK;
+    case CLI_HELP_ONLY: break;
+    }
+    return CLI_EXIT_OK;
+}
+
+int
+cli_opts_parse(const cli_command *c, int argc, char **argv, void *dest, int *first)
+{
+    struct option lo[MAX_OPTS + 3];
+    char shorts[2 * MAX_OPTS + 4] = ":h";
+    size_t nl = 0, ns = 2;
+    for (size_t i = 0; i < c->nopts && nl < MAX_OPTS; i++) {
+        const cli_option *o = &c->opts[i];
+        if (o->kind == CLI_HELP_ONLY)
+            continue;
+        int arg = o->kind == CLI_FLAG ? no_argument : required_argument;
+        lo[nl++] = (struct option){o->name, arg, NULL, 256 + (int)i};
+        if (o->short_name) {
+            shorts[ns++] = o->short_name;
+            if (arg == required_argument)
+                shorts[ns++] = ':';
+        }
+    }
+    shorts[ns] = '\0';
+    lo[nl++] = (struct option){"help", no_argument, NULL, 'h'};
+    lo[nl++] = (struct option){"version", no_argument, NULL, 256 + MAX_OPTS};
+    lo[nl] = (struct option){NULL, 0, NULL, 0};
+    optind = 1;
+    opterr = 0;
+    int ch;
+    while ((ch = getopt_long(argc, argv, shorts, lo, NULL)) != -1) {
+        const cli_option *o = NULL;
+        if (ch == 'h')
+            return c->usage(CLI_EXIT_OK);
+        if (ch == 256 + MAX_OPTS)
+            return cli_version();
+        if (ch == ':')
+            return cli_usage_error(c->name, "option needs a value: '%s'", argv[optind - 1]);
+        if (ch >= 256 && ch < 256 + (int)c->nopts)
+            o = &c->opts[ch - 256];
+        for (size_t i = 0; !o && ch != '?' && i < c->nopts; i++)
+            if (c->opts[i].short_name == ch && c->opts[i].kind != CLI_HELP_ONLY)
+                o = &c->opts[i];
+        if (!o)
+            return cli_usage_error(c->name, "unknown option: '%s'", argv[optind - 1]);
+        int rc = store(c->name, o, optarg, dest);
+        if (rc != CLI_EXIT_OK)
+            return rc;
+    }
+    *first = optind;
+    return CLI_OPTS_GO;
+}
+
+void
+cli_opts_help(const cli_command *c, int width)
+{
+    for (size_t i = 0; i < c->nopts; i++) {
+        const cli_option *o = &c->opts[i];
+        if (o->flags & CLI_HIDDEN)
+            continue;
+        char label[128];
+        if (o->label)
+            snprintf(label, sizeof label, "%s", o->label);
+        else
+            snprintf(label, sizeof label, "--%s", o->name);
+        int len = (int)strlen(label);
+        if (!o->help || !*o->help) {
+            printf("  %s\n", label);
+            continue;
+        }
+        printf("  %s%*s", label, len + 2 > width ? 2 : width - len, "");
+        for (const char *p = o->help; *p; p++) {
+            putchar(*p);
+            if (*p == '\n' && p[1])
+                printf("  %*s", width, "");
+        }
+        putchar('\n');
+    }
+}
