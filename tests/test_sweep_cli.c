@@ -272,7 +272,7 @@ test_orbit_refuses_too_few_periods_and_names_each_option(void **state)
     assert_usage(orbit3("damping", "--periods", "3", NULL, NULL), "'3'");
     /* The message names the option at fault, not always --periods. */
     assert_usage(orbit3("damping", "--per-period", "4", NULL, NULL),
-                 "--per-period must be a whole number from 8 to 1e7: '4'");
+                 "--per-period must be a whole number from 8 to 10000000: '4'");
     assert_usage(orbit3("damping", "--transient-periods", "1.5", NULL, NULL),
                  "--transient-periods must be a whole number");
     assert_usage(orbit3("damping", "--periods", "1000", "--per-period", "100000"),

@@ -42,9 +42,6 @@ int cli_version(void);
 /* Flush a report printed to stdout: GR_OK, or GR_EIO when it could not be written. */
 int cli_flush_stdout(void);
 
-/* A finite number from option opt of subcommand cmd, or a usage error (CLI_EXIT_USAGE). */
-int cli_parse_num(const char *cmd, const char *opt, const char *s, double *out);
-
 /* Output options, checked before any work (outputs_cli.c). cli_check_csv: --csv "" and
  * --csv - with --json are usage errors (CLI_EXIT_USAGE printed), else CLI_EXIT_OK. */
 int cli_check_csv(const char *cmd, const char *csv, bool json);

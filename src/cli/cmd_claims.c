@@ -5,6 +5,7 @@
  * verdict is seen at once.
  */
 #include "cli.h"
+#include "options.h"
 
 #include "gearrig/claims.h"
 #include "gearrig/error.h"
@@ -12,10 +13,28 @@
 #include "gearrig/path.h"
 
 #include <errno.h>
-#include <getopt.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+typedef struct {
+    const char *summary;
+    bool json;
+} options;
+
+static int usage(int status);
+
+static const cli_option claims_opts[] = {
+    {.name = "summary", .kind = CLI_STRING, .offset = offsetof(options, summary),
+     .label = "--summary FILE", .help = "the summary.json to judge"},
+    {.name = "json", .kind = CLI_FLAG, .offset = offsetof(options, json), .label = "--json",
+     .help = "{\"claims\": [{id, statement, source, setup, values, verdict,\n"
+             "expect, note}]} on stdout"},
+};
+
+static const cli_command claims_cmd = {"claims", claims_opts,
+                                       sizeof claims_opts / sizeof claims_opts[0], usage};
 
 static int
 usage(int status)
@@ -26,40 +45,24 @@ usage(int status)
            "Judge each claim of CLAIMS.ini (default configs/claims.ini) on the numbers of a\n"
            "report's summary.json (default: the one the claims file names; `gearrig report`\n"
            "makes it), for each source and condition, and compare each verdict with its\n"
-           "expectation. Exit 1 where one differs or its data are missing.\n\n"
-           "  --summary FILE   the summary.json to judge\n"
-           "  --json           {\"claims\": [{id, statement, source, setup, values, verdict,\n"
-           "                   expect, note}]} on stdout\n");
+           "expectation. Exit 1 where one differs or its data are missing.\n\n");
+    cli_opts_help(&claims_cmd, 17);
     return CLI_EXIT_OK;
 }
 
 int
 cmd_claims(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"summary", required_argument, NULL, 's'}, {"json", no_argument, NULL, 'j'},
-        {"help", no_argument, NULL, 'h'},          {"version", no_argument, NULL, 'V'},
-        {NULL, 0, NULL, 0},
-    };
-    const char *summary = NULL, *path = "configs/claims.ini";
-    bool json = false;
-    int ch;
-    optind = 1;
-    opterr = 0;
-    while ((ch = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
-        switch (ch) {
-        case 's': summary = optarg; break;
-        case 'j': json = true; break;
-        case 'h': return usage(CLI_EXIT_OK);
-        case 'V': return cli_version();
-        case ':': return cli_usage_error("claims", "option needs a value: '%s'", argv[optind - 1]);
-        default:  return cli_usage_error("claims", "unknown option: '%s'", argv[optind - 1]);
-        }
-    }
-    if (argc - optind > 1)
+    options o = {0};
+    int first, st = cli_opts_parse(&claims_cmd, argc, argv, &o, &first);
+    if (st != CLI_OPTS_GO)
+        return st;
+    const char *summary = o.summary, *path = "configs/claims.ini";
+    bool json = o.json;
+    if (argc - first > 1)
         return usage(CLI_EXIT_USAGE);
-    if (argc - optind == 1)
-        path = argv[optind];
+    if (argc - first == 1)
+        path = argv[first];
     gr_claims *c = calloc(1, sizeof *c);
     gr_claim_result *r = calloc(GR_MAX_CLAIMS * 32, sizeof *r);
     if (!c || !r) {

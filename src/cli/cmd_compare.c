@@ -11,17 +11,32 @@
  * their orders are different lines.
  */
 #include "cli.h"
+#include "options.h"
 
 #include "gearrig/analysis.h"
 #include "gearrig/compare.h"
 #include "gearrig/error.h"
 #include "gearrig/json.h"
 
-#include <getopt.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+typedef struct {
+    bool json;
+} options;
+
+static int usage(int status);
+
+static const cli_option compare_opts[] = {
+    {.name = "json", .kind = CLI_FLAG, .offset = offsetof(options, json), .label = "--json",
+     .help = "one JSON document on stdout"},
+};
+
+static const cli_command compare_cmd = {"compare", compare_opts,
+                                        sizeof compare_opts / sizeof compare_opts[0], usage};
 
 static int
 usage(int status)
@@ -33,8 +48,8 @@ usage(int status)
            "same location and direction: RMS over 0-1600 Hz (or the band both rates show),\n"
            "the mesh harmonics 1x-5x, their ratios and differences in dB (20 log10 of the\n"
            "first over the second), and which of 1x and 2x dominates in each. g and m/s^2\n"
-           "are compared in the first's unit (1 g = 9.80665 m/s^2).\n\n"
-           "  --json    one JSON document on stdout\n");
+           "are compared in the first's unit (1 g = 9.80665 m/s^2).\n\n");
+    cli_opts_help(&compare_cmd, 10);
     return CLI_EXIT_OK;
 }
 
@@ -121,31 +136,20 @@ dom(int d)
 int
 cmd_compare(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"json", no_argument, NULL, 'j'}, {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, 'V'}, {NULL, 0, NULL, 0},
-    };
-    bool json = false;
-    int ch;
-    optind = 1;
-    opterr = 0;
-    while ((ch = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
-        switch (ch) {
-        case 'j': json = true; break;
-        case 'h': return usage(CLI_EXIT_OK);
-        case 'V': return cli_version();
-        default:  return cli_usage_error("compare", "unknown option: '%s'", argv[optind - 1]);
-        }
-    }
-    if (argc - optind != 2)
+    options opt = {0};
+    int first, st = cli_opts_parse(&compare_cmd, argc, argv, &opt, &first);
+    if (st != CLI_OPTS_GO)
+        return st;
+    bool json = opt.json;
+    if (argc - first != 2)
         return usage(CLI_EXIT_USAGE);
     side *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
     gr_comparison *cmp = calloc(1, sizeof *cmp);
     int rc = a && b && cmp ? GR_OK : gr_error(GR_ENOMEM, "out of memory: '%s'", "compare");
     if (rc == GR_OK)
-        rc = open_side(argv[optind], a);
+        rc = open_side(argv[first], a);
     if (rc == GR_OK)
-        rc = open_side(argv[optind + 1], b);
+        rc = open_side(argv[first + 1], b);
     char band_note[2 * GR_REC_PATH_MAX + 100] = "", mesh_note[200] = "";
     if (rc == GR_OK)
         rc = common_band(a, b, band_note, sizeof band_note);

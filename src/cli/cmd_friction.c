@@ -9,6 +9,7 @@
  * arm_pinion_mm, arm_wheel_mm); --csv one row per position.
  */
 #include "cli.h"
+#include "options.h"
 
 #include "gearrig/error.h"
 #include "gearrig/friction.h"
@@ -20,7 +21,7 @@
 #include "gearrig/units.h"
 
 #include <errno.h>
-#include <getopt.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,6 +33,36 @@
 /* Column heads of the text table, in the order of gr_friction_model. */
 static const char *const short_names[GR_FRICTION_NMODELS] = {"coulomb", "buckingham", "B&K",
                                                              "ehl"};
+
+typedef struct {
+    bool json;
+    const char *csv, *condition, *model;
+    long points;
+} options;
+
+_Static_assert(DEFAULT_POINTS == 201, "help text");
+
+static int usage(int status);
+
+static const cli_option friction_opts[] = {
+    {.name = "condition", .kind = CLI_STRING, .offset = offsetof(options, condition),
+     .label = "--condition ID",
+     .help = "a [condition.ID] of the config instead (Table 8: torque, speed)"},
+    {.name = "model", .kind = CLI_STRING, .offset = offsetof(options, model),
+     .label = "--model NAME",
+     .help = "coulomb, buckingham, benedict_kelly, ehl, or all (default all)"},
+    {.name = "points", .kind = CLI_INT, .offset = offsetof(options, points), .min = 2,
+     .max = 100000, .label = "--points N",
+     .help = "positions along the path, 2 to 100000 (default 201)"},
+    CLI_OPT_CSV(options, csv, "one row per position; '-': stdout, which then holds the CSV\n"
+                "alone (no summary; not with --json)"),
+    CLI_OPT_JSON(options, json),
+    {.kind = CLI_HELP_ONLY, .label = "--help", .help = "this help"},
+    {.kind = CLI_HELP_ONLY, .label = "--version", .help = "the program's version"},
+};
+
+static const cli_command friction_cmd = {"friction", friction_opts,
+                                         sizeof friction_opts / sizeof friction_opts[0], usage};
 
 static int
 usage(int status)
@@ -47,15 +78,8 @@ usage(int status)
            "(Eqs. 7-8) models signed by the sliding direction (Eq. 16), and the friction arms\n"
            "on pinion and wheel (Eq. 17). Positions are signed mm from the pitch point P,\n"
            "positive the way the contact travels; mu > 0 where the pinion flank slides ahead\n"
-           "of the wheel's (after P). By default at the config's [operating] point (Table 3).\n\n"
-           "  --condition ID  a [condition.ID] of the config instead (Table 8: torque, speed)\n"
-           "  --model NAME    coulomb, buckingham, benedict_kelly, ehl, or all (default all)\n"
-           "  --points N      positions along the path, 2 to 100000 (default %d)\n"
-           "  --csv FILE      one row per position; '-': stdout, which then holds the CSV\n"
-           "                  alone (no summary; not with --json)\n"
-           "  --json          one JSON document on stdout\n"
-           "  --help          this help\n"
-           "  --version       the program's version\n", DEFAULT_POINTS);
+           "of the wheel's (after P). By default at the config's [operating] point (Table 3).\n\n");
+    cli_opts_help(&friction_cmd, 16);
     return CLI_EXIT_OK;
 }
 
@@ -256,63 +280,31 @@ print_text(const run *r)
 int
 cmd_friction(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"condition", required_argument, NULL, 'k'},
-        {"model", required_argument, NULL, 'm'},
-        {"points", required_argument, NULL, 'n'},
-        {"json", no_argument, NULL, 'j'},
-        {"csv", required_argument, NULL, 'c'},
-        {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, 'V'},
-        {NULL, 0, NULL, 0},
-    };
     run r;
     memset(&r, 0, sizeof r);
     for (int m = 0; m < GR_FRICTION_NMODELS; m++)
         r.show[m] = true;
-    bool json = false;
-    const char *csv = NULL;
-    long points = DEFAULT_POINTS;
-    int ch;
-    optind = 1;
-    opterr = 0;
-    while ((ch = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
-        switch (ch) {
-        case 'k': r.condition = optarg; break;
-        case 'm':
-            if (strcmp(optarg, "all") != 0) {
-                gr_friction_model which;
-                if (gr_friction_model_parse(optarg, &which) != GR_OK)
-                    return cli_usage_error("friction", "--model must be coulomb, buckingham, "
-                                           "benedict_kelly, ehl or all: '%s'", optarg);
-                for (int m = 0; m < GR_FRICTION_NMODELS; m++)
-                    r.show[m] = m == (int)which;
-            }
-            break;
-        case 'n': {
-            char *end;
-            errno = 0;
-            points = strtol(optarg, &end, 10);
-            if (errno || end == optarg || *end != '\0' || points < 2 || points > 100000)
-                return cli_usage_error("friction", "--points must be a whole number from 2 "
-                                       "to 100000: '%s'", optarg);
-            break;
-        }
-        case 'j': json = true; break;
-        case 'c': csv = optarg; break;
-        case 'h': return usage(CLI_EXIT_OK);
-        case 'V': return cli_version();
-        case ':':
-            return cli_usage_error("friction", "option needs a value: '%s'", argv[optind - 1]);
-        default:
-            return cli_usage_error("friction", "unknown option: '%s'", argv[optind - 1]);
-        }
+    options o = {.points = DEFAULT_POINTS};
+    int first, st = cli_opts_parse(&friction_cmd, argc, argv, &o, &first);
+    if (st != CLI_OPTS_GO)
+        return st;
+    r.condition = o.condition;
+    if (o.model && strcmp(o.model, "all") != 0) {
+        gr_friction_model which;
+        if (gr_friction_model_parse(o.model, &which) != GR_OK)
+            return cli_usage_error("friction", "--model must be coulomb, buckingham, "
+                                   "benedict_kelly, ehl or all: '%s'", o.model);
+        for (int m = 0; m < GR_FRICTION_NMODELS; m++)
+            r.show[m] = m == (int)which;
     }
-    if (argc - optind != 1)
+    bool json = o.json;
+    const char *csv = o.csv;
+    long points = o.points;
+    if (argc - first != 1)
         return usage(CLI_EXIT_USAGE);
     if (cli_check_csv("friction", csv, json) != CLI_EXIT_OK)
         return CLI_EXIT_USAGE;
-    r.path = argv[optind];
+    r.path = argv[first];
     gr_gearset *gs = malloc(sizeof *gs);
     if (!gs) {
         gr_error(GR_ENOMEM, "out of memory: '%s'", r.path);

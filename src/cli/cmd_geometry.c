@@ -6,6 +6,7 @@
  * (or base circle) to its tip. --schema lists every key a gear config may hold.
  */
 #include "cli.h"
+#include "options.h"
 
 #include "gearrig/error.h"
 #include "gearrig/gearset.h"
@@ -13,13 +14,35 @@
 #include "gearrig/outfile.h"
 #include "gearrig/units.h"
 
-#include <getopt.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define MAX_CONFIGS 8
+
+typedef struct {
+    bool json, schema;
+    const char *csv;
+} options;
+
+static int usage(int status);
+
+static const cli_option geometry_opts[] = {
+    {.name = "json", .kind = CLI_FLAG, .offset = offsetof(options, json), .label = "--json",
+     .help = "one JSON document on stdout (an array when several CONFIGs)"},
+    CLI_OPT_CSV(options, csv, "tooth thickness against radius for every gear; '-': stdout, which\n"
+                "then holds the CSV alone (no table; not with --json)"),
+    {.name = "schema", .kind = CLI_FLAG, .offset = offsetof(options, schema),
+     .help = "list every key a gear config may hold, with units and ranges (alone:\n"
+             "no CONFIG, --json or --csv)"},
+    {.kind = CLI_HELP_ONLY, .label = "--help", .help = "this help"},
+    {.kind = CLI_HELP_ONLY, .label = "--version", .help = "the program's version"},
+};
+
+static const cli_command geometry_cmd = {"geometry", geometry_opts,
+                                         sizeof geometry_opts / sizeof geometry_opts[0], usage};
 
 static int
 usage(int status)
@@ -32,14 +55,8 @@ usage(int status)
            "contact (signed mm from the pitch point P, positive the way contact travels with\n"
            "the pinion driving), contact ratio, contact zones, backlash, interference, and the\n"
            "conditions a)-e) of a gear with meshing beyond the pitch point. Several CONFIGs are\n"
-           "shown side by side.\n\n"
-           "  --json       one JSON document on stdout (an array when several CONFIGs)\n"
-           "  --csv FILE   tooth thickness against radius for every gear; '-': stdout, which\n"
-           "               then holds the CSV alone (no table; not with --json)\n"
-           "  --schema     list every key a gear config may hold, with units and ranges (alone:\n"
-           "               no CONFIG, --json or --csv)\n"
-           "  --help       this help\n"
-           "  --version    the program's version\n");
+           "shown side by side.\n\n");
+    cli_opts_help(&geometry_cmd, 13);
     return CLI_EXIT_OK;
 }
 
@@ -395,49 +412,29 @@ print_schema(void)
 int
 cmd_geometry(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"json", no_argument, NULL, 'j'},
-        {"csv", required_argument, NULL, 'c'},
-        {"schema", no_argument, NULL, 's'},
-        {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, 'V'},
-        {NULL, 0, NULL, 0},
-    };
-    bool json = false, schema = false;
-    const char *csv = NULL;
-    int ch;
-    optind = 1;
-    opterr = 0;
-    while ((ch = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
-        switch (ch) {
-        case 'j': json = true; break;
-        case 'c': csv = optarg; break;
-        case 's': schema = true; break;
-        case 'h': return usage(CLI_EXIT_OK);
-        case 'V':
-            return cli_version();
-        case ':':
-            return cli_usage_error("geometry", "option needs a value: '%s'", argv[optind - 1]);
-        default:  return cli_usage_error("geometry", "unknown option: '%s'", argv[optind - 1]);
-        }
-    }
+    options o = {0};
+    int first, st = cli_opts_parse(&geometry_cmd, argc, argv, &o, &first);
+    if (st != CLI_OPTS_GO)
+        return st;
+    bool json = o.json, schema = o.schema;
+    const char *csv = o.csv;
     if (schema) {
         /* The schema is a fixed text table: --json or --csv would be silently dropped. */
-        if (json || csv || optind < argc)
+        if (json || csv || first < argc)
             return cli_usage_error("geometry", "--schema takes no CONFIG, --json or --csv: "
-                                   "'%s'", optind < argc ? argv[optind] : json ? "--json"
+                                   "'%s'", first < argc ? argv[first] : json ? "--json"
                                                                                 : "--csv");
         print_schema();
         return cli_flush_stdout() == GR_OK ? CLI_EXIT_OK : cli_fail();
     }
-    size_t n = (size_t)(argc - optind);
+    size_t n = (size_t)(argc - first);
     if (n == 0)
         return usage(CLI_EXIT_USAGE);
     if (cli_check_csv("geometry", csv, json) != CLI_EXIT_OK)
         return CLI_EXIT_USAGE;
     if (n > MAX_CONFIGS)
         return cli_usage_error("geometry", "at most %d configs at once: '%s'", MAX_CONFIGS,
-                               argv[optind + MAX_CONFIGS]);
+                               argv[first + MAX_CONFIGS]);
     gr_gearset *sets = calloc(n, sizeof *sets);
     if (!sets) {
         gr_error(GR_ENOMEM, "out of memory: '%s'", "geometry");
@@ -445,12 +442,12 @@ cmd_geometry(int argc, char **argv)
     }
     int rc = GR_OK;
     for (size_t i = 0; i < n && rc == GR_OK; i++)
-        rc = gr_gearset_load_geometry(argv[optind + (int)i], &sets[i]); /* any pair */
+        rc = gr_gearset_load_geometry(argv[first + (int)i], &sets[i]); /* any pair */
     if (rc == GR_OK && csv)
         rc = write_csv(csv, sets, n);
     if (rc == GR_OK) {
         if (json) {
-            rc = write_json(sets, argv + optind, n);
+            rc = write_json(sets, argv + first, n);
         } else if (!cli_csv_on_stdout(csv)) { /* stdout holds the CSV alone */
             table t = {sets, n};
             print_table(&t);

@@ -7,6 +7,7 @@
  * PNG/SVG plots go to DIR; the paper reads each bifurcation diagram with these (Figs. 11-19).
  */
 #include "cli.h"
+#include "options.h"
 
 #include "gearrig/error.h"
 #include "gearrig/json.h"
@@ -14,12 +15,52 @@
 #include "gearrig/plot.h"
 #include "gearrig/spectrum.h"
 
-#include <getopt.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+
+typedef struct {
+    const char *param, *dir;
+    double value, omega; /* NaN: not given */
+    long transient, periods, per;
+    bool json, hold_torque;
+} options;
+
+static int usage(int status);
+
+#define O(field) offsetof(options, field)
+static const cli_option orbit_opts[] = {
+    {.name = "param", .kind = CLI_STRING, .offset = O(param), .flags = CLI_HIDDEN},
+    {.name = "value", .kind = CLI_REAL, .offset = O(value), .min = -HUGE_VAL, .max = HUGE_VAL,
+     .flags = CLI_HIDDEN},
+    {.name = "transient-periods", .kind = CLI_INT, .offset = O(transient), .min = 0, .max = 1e9,
+     .label = "--transient-periods N", .help = "mesh periods discarded first (default 300)"},
+    {.name = "omega", .kind = CLI_REAL, .offset = O(omega), .min = -HUGE_VAL, .max = HUGE_VAL,
+     .label = "--omega W", .help = "Omega of the base point (not with --param speed)"},
+    /* The record's Poincare samples are classified with the sweep's rules, which need every
+     * point of the longest period looked for (16) twice (docs/sweeps.md). */
+    {.name = "periods", .kind = CLI_INT, .offset = O(periods), .min = 2 * GR_PERIOD_MAX_DEFAULT,
+     .max = 1e7, .label = "--periods N",
+     .help = "mesh periods recorded, at least 32 (twice the longest\n"
+             "period looked for; default 128)"},
+    {.name = "per-period", .kind = CLI_INT, .offset = O(per), .min = 8, .max = 1e7,
+     .label = "--per-period M", .help = "samples per mesh period (default 64)"},
+    {.name = "output", .short_name = 'o', .kind = CLI_STRING, .offset = O(dir),
+     .label = "-o, --output DIR", .help = "where the files go (default: the current folder)"},
+    {.name = "constant-torque", .kind = CLI_FLAG, .offset = O(hold_torque),
+     .help = "hold the [operating] torque instead of its power"},
+    {.name = "json", .kind = CLI_FLAG, .offset = O(json),
+     .help = "a summary on stdout as one JSON document"},
+};
+#undef O
+
+_Static_assert(GR_PERIOD_MAX_DEFAULT == 16, "help text");
+
+static const cli_command orbit_cmd = {"orbit", orbit_opts,
+                                      sizeof orbit_opts / sizeof orbit_opts[0], usage};
 
 static int
 usage(int status)
@@ -31,15 +72,8 @@ usage(int status)
            "                     [--per-period M] [-o DIR] [--json]\n\n"
            "The steady motion of the dimensionless gear model at one parameter value: time\n"
            "history, phase portrait, Poincare map and spectrum of the DTE (delta / b_c), as CSV\n"
-           "(orbit.csv, poincare.csv, spectrum.csv) and plots (*.png, *.svg) in DIR.\n\n"
-           "  --transient-periods N  mesh periods discarded first (default 300)\n"
-           "  --omega W              Omega of the base point (not with --param speed)\n"
-           "  --periods N            mesh periods recorded, at least 32 (twice the longest\n"
-           "                         period looked for; default 128)\n"
-           "  --per-period M         samples per mesh period (default 64)\n"
-           "  -o, --output DIR       where the files go (default: the current folder)\n"
-           "  --constant-torque      hold the [operating] torque instead of its power\n"
-           "  --json                 a summary on stdout as one JSON document\n");
+           "(orbit.csv, poincare.csv, spectrum.csv) and plots (*.png, *.svg) in DIR.\n\n");
+    cli_opts_help(&orbit_cmd, 23);
     return CLI_EXIT_OK;
 }
 
@@ -201,73 +235,21 @@ plots(const char *dir, const char *title, const orbit *o, const double *order,
 int
 cmd_orbit(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"param", required_argument, NULL, 'p'},
-        {"value", required_argument, NULL, 'v'},
-        {"omega", required_argument, NULL, 'w'},
-        {"transient-periods", required_argument, NULL, 'T'},
-        {"periods", required_argument, NULL, 'n'},
-        {"per-period", required_argument, NULL, 'm'},
-        {"output", required_argument, NULL, 'o'},
-        {"json", no_argument, NULL, 'J'},
-        {"constant-torque", no_argument, NULL, 'Q'},
-        {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, 'V'},
-        {NULL, 0, NULL, 0},
-    };
-    const char *param = NULL, *dir = ".";
-    double value = NAN, omega = NAN, transient = 300, periods = 128, per = 64;
-    const char *transient_s = "300", *periods_s = "128", *per_s = "64"; /* to quote */
-    bool json = false, hold_torque = false;
-    int ch, bad = CLI_EXIT_OK;
-    optind = 1;
-    opterr = 0;
-    while (bad == CLI_EXIT_OK && (ch = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
-        switch (ch) {
-        case 'p': param = optarg; break;
-        case 'v': bad = cli_parse_num("orbit", "--value", optarg, &value); break;
-        case 'w': bad = cli_parse_num("orbit", "--omega", optarg, &omega); break;
-        case 'T':
-            transient_s = optarg;
-            bad = cli_parse_num("orbit", "--transient-periods", optarg, &transient);
-            break;
-        case 'n':
-            periods_s = optarg;
-            bad = cli_parse_num("orbit", "--periods", optarg, &periods);
-            break;
-        case 'm':
-            per_s = optarg;
-            bad = cli_parse_num("orbit", "--per-period", optarg, &per);
-            break;
-        case 'o': dir = optarg; break;
-        case 'J': json = true; break;
-        case 'Q': hold_torque = true; break;
-        case 'h': return usage(CLI_EXIT_OK);
-        case 'V': return cli_version();
-        case ':': return cli_usage_error("orbit", "option needs a value: '%s'", argv[optind - 1]);
-        default:  return cli_usage_error("orbit", "unknown option: '%s'", argv[optind - 1]);
-        }
-    }
-    if (bad != CLI_EXIT_OK)
+    options opt = {.dir = ".", .value = NAN, .omega = NAN, .transient = 300, .periods = 128,
+                   .per = 64};
+    int first, bad = cli_opts_parse(&orbit_cmd, argc, argv, &opt, &first);
+    if (bad != CLI_OPTS_GO)
         return bad;
-    if (argc - optind != 1 || !param || isnan(value))
+    if (argc - first != 1 || !opt.param || isnan(opt.value))
         return usage(CLI_EXIT_USAGE);
-    /* The record's Poincare samples are classified with the sweep's rules, which need every
-     * point of the longest period looked for (16) twice (docs/sweeps.md). */
-    const double periods_min = 2.0 * GR_PERIOD_MAX_DEFAULT;
-    if (transient < 0 || transient > 1e9 || transient != floor(transient))
-        return cli_usage_error("orbit", "--transient-periods must be a whole number from 0 to "
-                               "1e9: '%s'", transient_s);
-    if (periods < periods_min || periods > 1e7 || periods != floor(periods))
-        return cli_usage_error("orbit", "--periods must be a whole number from %.0f (twice the "
-                               "longest period looked for) to 1e7: '%s'", periods_min,
-                               periods_s);
-    if (per < 8 || per > 1e7 || per != floor(per))
-        return cli_usage_error("orbit", "--per-period must be a whole number from 8 to 1e7: "
-                               "'%s'", per_s);
-    if (periods * per > 1e7)
+    if (opt.periods * opt.per > 10000000L)
         return cli_usage_error("orbit", "--periods times --per-period must be at most 1e7 "
-                               "samples: '%s'", per_s);
+                               "samples: '%ld'", opt.per);
+    const char *param = opt.param, *dir = opt.dir;
+    double value = opt.value, omega = opt.omega;
+    double transient = (double)opt.transient, periods = (double)opt.periods;
+    double per = (double)opt.per;
+    bool json = opt.json, hold_torque = opt.hold_torque;
     gr_gearsys_param which;
     if (gr_gearsys_param_parse(param, &which) != GR_OK)
         return cli_usage_error("orbit", "%s", gr_errmsg());
@@ -284,7 +266,7 @@ cmd_orbit(int argc, char **argv)
         return cli_fail();
     }
     cli_gearsys m;
-    if (cli_gearsys_open(argv[optind], which, NAN, !hold_torque, &m) != GR_OK)
+    if (cli_gearsys_open(argv[first], which, NAN, !hold_torque, &m) != GR_OK)
         return cli_fail();
     if (!isnan(omega) && gr_gearsys_set(&m.g, GR_GEARSYS_SPEED, omega) != GR_OK) {
         cli_gearsys_close(&m);

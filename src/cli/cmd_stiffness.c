@@ -8,6 +8,7 @@
  * position in the mesh period.
  */
 #include "cli.h"
+#include "options.h"
 
 #include "gearrig/error.h"
 #include "gearrig/gearset.h"
@@ -18,11 +19,42 @@
 #include "gearrig/units.h"
 
 #include <errno.h>
-#include <getopt.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+typedef struct {
+    bool json;
+    const char *csv;
+    long samples, order; /* -1: the config's */
+} options;
+
+/* The help text names the largest order of fourier.h. */
+_Static_assert(GR_FOURIER_MAX_ORDER == 32, "help text");
+
+static int usage(int status);
+
+static const cli_option stiffness_opts[] = {
+    {.name = "samples", .kind = CLI_INT, .offset = offsetof(options, samples), .min = 16,
+     .max = 100000, .label = "--samples N",
+     .help = "positions per mesh period, 16 to 100000 ([stiffness] samples)"},
+    {.name = "fourier", .kind = CLI_INT, .offset = offsetof(options, order), .min = 0,
+     .max = GR_FOURIER_MAX_ORDER, .label = "--fourier N",
+     .help = "order of the Fourier fit, 0 to 32 ([stiffness] fourier_order);\n"
+             "the samples must exceed twice the order (a fit of order N has\n"
+             "2N + 1 coefficients)"},
+    CLI_OPT_CSV(options, csv, "one row per position: fraction, roll angle, each pair's position,\n"
+                "stiffness and load share, mesh stiffness, fitted series; '-':\n"
+                "stdout, which then holds the CSV alone (no summary; not with --json)"),
+    CLI_OPT_JSON(options, json),
+    {.kind = CLI_HELP_ONLY, .label = "--help", .help = "this help"},
+    {.kind = CLI_HELP_ONLY, .label = "--version", .help = "the program's version"},
+};
+
+static const cli_command stiffness_cmd = {"stiffness", stiffness_opts,
+                                          sizeof stiffness_opts / sizeof stiffness_opts[0], usage};
 
 static int
 usage(int status)
@@ -35,31 +67,9 @@ usage(int status)
            "compression, gear body after Sainsot et al. 2004), the load shared among the pairs\n"
            "in contact (Eq. 2, with the config's [errors]), the Fourier series of Eq. (1) and\n"
            "ISO 6336-1 method B for comparison. Position 0 of the mesh period is where a pair\n"
-           "enters contact; the load is the config's operating point.\n\n"
-           "  --samples N  positions per mesh period, 16 to 100000 ([stiffness] samples)\n"
-           "  --fourier N  order of the Fourier fit, 0 to %d ([stiffness] fourier_order);\n"
-           "               the samples must exceed twice the order (a fit of order N has\n"
-           "               2N + 1 coefficients)\n"
-           "  --csv FILE   one row per position: fraction, roll angle, each pair's position,\n"
-           "               stiffness and load share, mesh stiffness, fitted series; '-':\n"
-           "               stdout, which then holds the CSV alone (no summary; not with --json)\n"
-           "  --json       one JSON document on stdout\n"
-           "  --help       this help\n"
-           "  --version    the program's version\n", GR_FOURIER_MAX_ORDER);
+           "enters contact; the load is the config's operating point.\n\n");
+    cli_opts_help(&stiffness_cmd, 13);
     return CLI_EXIT_OK;
-}
-
-/* A whole number in [lo, hi] from an option's value, or -1. */
-static int
-parse_count(const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || end == s || *end != '\0' || v < lo || v > hi)
-        return -1;
-    *out = v;
-    return 0;
 }
 
 /* Pair columns in the CSV: the most pairs ever in contact, ceil(eps_alpha). */
@@ -249,44 +259,14 @@ print_text(const gr_gearset *gs, const char *path, const gr_mesh *m)
 int
 cmd_stiffness(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"samples", required_argument, NULL, 'n'},
-        {"fourier", required_argument, NULL, 'f'},
-        {"json", no_argument, NULL, 'j'},
-        {"csv", required_argument, NULL, 'c'},
-        {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, 'V'},
-        {NULL, 0, NULL, 0},
-    };
-    bool json = false;
-    const char *csv = NULL;
-    long samples = -1, order = -1;
-    int ch;
-    optind = 1;
-    opterr = 0;
-    while ((ch = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
-        switch (ch) {
-        case 'n':
-            if (parse_count(optarg, 16, 100000, &samples))
-                return cli_usage_error("stiffness", "--samples must be a whole number from 16 "
-                                       "to 100000: '%s'", optarg);
-            break;
-        case 'f':
-            if (parse_count(optarg, 0, GR_FOURIER_MAX_ORDER, &order))
-                return cli_usage_error("stiffness", "--fourier must be a whole number from 0 "
-                                       "to %d: '%s'", GR_FOURIER_MAX_ORDER, optarg);
-            break;
-        case 'j': json = true; break;
-        case 'c': csv = optarg; break;
-        case 'h': return usage(CLI_EXIT_OK);
-        case 'V': return cli_version();
-        case ':':
-            return cli_usage_error("stiffness", "option needs a value: '%s'", argv[optind - 1]);
-        default:
-            return cli_usage_error("stiffness", "unknown option: '%s'", argv[optind - 1]);
-        }
-    }
-    if (argc - optind != 1)
+    options o = {.samples = -1, .order = -1};
+    int first, st = cli_opts_parse(&stiffness_cmd, argc, argv, &o, &first);
+    if (st != CLI_OPTS_GO)
+        return st;
+    bool json = o.json;
+    const char *csv = o.csv;
+    long samples = o.samples, order = o.order;
+    if (argc - first != 1)
         return usage(CLI_EXIT_USAGE);
     if (cli_check_csv("stiffness", csv, json) != CLI_EXIT_OK)
         return CLI_EXIT_USAGE;
@@ -295,7 +275,7 @@ cmd_stiffness(int argc, char **argv)
     if (samples > 0 && order >= 0 && samples <= 2 * order)
         return cli_usage_error("stiffness", "--samples (%ld) must exceed twice --fourier (%ld): "
                                "'%ld'", samples, order, samples);
-    const char *path = argv[optind];
+    const char *path = argv[first];
     gr_gearset *gs = malloc(sizeof *gs);
     if (!gs) {
         gr_error(GR_ENOMEM, "out of memory: '%s'", path);

@@ -8,6 +8,7 @@
  * Omega from its speed unless --omega sets it (Tables 5-7 fix Omega).
  */
 #include "cli.h"
+#include "options.h"
 
 #include "gearrig/error.h"
 #include "gearrig/gearset.h"
@@ -18,10 +19,10 @@
 #include "gearrig/sweep.h"
 
 #include <errno.h>
-#include <getopt.h>
 #include <time.h>
 #include <unistd.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,6 +32,78 @@
  * so 1e6 points are days of work on the largest machine, and beyond that the point table
  * itself (kilobytes a point) no longer fits in memory: a typo rather than a plan. */
 #define SWEEP_STEPS_MAX 1000000L
+
+typedef struct {
+    const char *param, *csv, *points, *journal;
+    double from, to, omega; /* NaN: not given */
+    long steps;             /* 0: not given */
+    long transient, samples, threads, chains;
+    long lyap_periods;      /* -1: not given */
+    int direction;          /* the index of "up|down|both" */
+    bool json, lyap, hold_torque, allow_failed, from_transient;
+} options;
+
+static int usage(int status);
+
+#define O(field) offsetof(options, field)
+static const cli_option sweep_opts[] = {
+    {.name = "param", .kind = CLI_STRING, .offset = O(param), .label = "--param P",
+     .help = "speed (Omega = w_mesh / w_n), backlash (b / b_c),\n"
+             "damping (zeta), bearing-clearance (b_b / b_c); b_c = 10 um"},
+    {.name = "from", .kind = CLI_REAL, .offset = O(from), .min = -HUGE_VAL, .max = HUGE_VAL,
+     .label = "--from A --to B",
+     .help = "the range, A <= B (--direction down sweeps from B to A)"},
+    {.name = "to", .kind = CLI_REAL, .offset = O(to), .min = -HUGE_VAL, .max = HUGE_VAL,
+     .flags = CLI_HIDDEN},
+    {.name = "steps", .kind = CLI_INT, .offset = O(steps), .min = 1, .max = SWEEP_STEPS_MAX,
+     .label = "--steps N", .help = "parameter values, 1 to 1000000"},
+    {.name = "omega", .kind = CLI_REAL, .offset = O(omega), .min = -HUGE_VAL, .max = HUGE_VAL,
+     .label = "--omega W", .help = "Omega of the base point (default: [operating] speed_rpm;\n"
+                                   "not with --param speed)"},
+    {.name = "direction", .kind = CLI_CHOICE, .offset = O(direction), .choices = "up|down|both",
+     .flags = CLI_HIDDEN},
+    {.name = "transient-periods", .kind = CLI_INT, .offset = O(transient), .min = 0, .max = 1e9,
+     .label = "--transient-periods", .help = "mesh periods discarded first, whole (default 300)"},
+    {.name = "sample-periods", .kind = CLI_INT, .offset = O(samples),
+     .min = 2 * GR_PERIOD_MAX_DEFAULT, .max = 1e7, .label = "--sample-periods",
+     .help = "Poincare samples per point, whole, at least 32 (twice the\n"
+             "longest period looked for; default 100)"},
+    {.name = "lyapunov", .kind = CLI_FLAG, .offset = O(lyap), .flags = CLI_HIDDEN},
+    {.name = "lyapunov-periods", .kind = CLI_INT, .offset = O(lyap_periods), .min = 0,
+     .max = 1e9, .flags = CLI_HIDDEN},
+    {.name = "threads", .kind = CLI_INT, .offset = O(threads), .min = 0,
+     .max = GR_SWEEP_THREADS_MAX, .label = "--threads T",
+     .help = "OpenMP threads, 0 to 1024 (default 0: all); results do not\n"
+             "depend on it"},
+    {.name = "chains", .kind = CLI_INT, .offset = O(chains), .min = 1, .max = SWEEP_STEPS_MAX,
+     .label = "--chains C", .help = "continuation chains per direction (default 1)"},
+    {.name = "journal", .kind = CLI_STRING, .offset = O(journal), .label = "--journal FILE",
+     .help = "append finished points to FILE and resume from it after an\n"
+             "interruption (one FILE per MPI rank: the rank is appended);\n"
+             "refused when made with another config, load or settings"},
+    {.name = "continue-from-transient", .kind = CLI_FLAG, .offset = O(from_transient),
+     .help = "chain each point from the end of the previous one's\n"
+             "transient, so that sampling runs beside the chain"},
+    CLI_OPT_CSV(options, csv, "one row per parameter value (-: stdout, and nothing else\n"
+                "goes there)"),
+    {.name = "points", .kind = CLI_STRING, .offset = O(points), .label = "--points FILE",
+     .help = "one row per Poincare sample: the DTE and the states"},
+    {.name = "constant-torque", .kind = CLI_FLAG, .offset = O(hold_torque),
+     .help = "hold the [operating] torque instead of its power (Tables\n"
+             "4-7 give 200 kW: by default the torque is P / w at each Omega)"},
+    CLI_OPT_JSON(options, json),
+    {.name = "allow-failed", .kind = CLI_FLAG, .offset = O(allow_failed),
+     .help = "exit 0 even when points failed (they are kept in the\n"
+             "outputs as class failed with their message either way)"},
+};
+#undef O
+
+/* The help texts name these limits. */
+_Static_assert(SWEEP_STEPS_MAX == 1000000L && GR_SWEEP_THREADS_MAX == 1024
+                   && GR_PERIOD_MAX_DEFAULT == 16, "help text");
+
+static const cli_command sweep_cmd = {"sweep", sweep_opts,
+                                      sizeof sweep_opts / sizeof sweep_opts[0], usage};
 
 static int
 usage(int status)
@@ -46,32 +119,8 @@ usage(int status)
            "the parameter, the motion after a transient, sampled once per mesh period, its\n"
            "class (period-n up to 16, quasi-periodic, chaotic) and, with --lyapunov, its\n"
            "largest Lyapunov exponent per unit of dimensionless time and per mesh period.\n"
-           "Each point continues from its neighbour's final state.\n\n"
-           "  --param P            speed (Omega = w_mesh / w_n), backlash (b / b_c),\n"
-           "                       damping (zeta), bearing-clearance (b_b / b_c); b_c = 10 um\n"
-           "  --from A --to B      the range, A <= B (--direction down sweeps from B to A)\n"
-           "  --steps N            parameter values, 1 to 1000000\n"
-           "  --omega W            Omega of the base point (default: [operating] speed_rpm;\n"
-           "                       not with --param speed)\n"
-           "  --transient-periods  mesh periods discarded first, whole (default 300)\n"
-           "  --sample-periods     Poincare samples per point, whole, at least 32 (twice the\n"
-           "                       longest period looked for; default 100)\n"
-           "  --threads T          OpenMP threads, 0 to 1024 (default 0: all); results do not\n"
-           "                       depend on it\n"
-           "  --chains C           continuation chains per direction (default 1)\n"
-           "  --journal FILE       append finished points to FILE and resume from it after an\n"
-           "                       interruption (one FILE per MPI rank: the rank is appended);\n"
-           "                       refused when made with another config, load or settings\n"
-           "  --continue-from-transient  chain each point from the end of the previous one's\n"
-           "                       transient, so that sampling runs beside the chain\n"
-           "  --csv FILE           one row per parameter value (-: stdout, and nothing else\n"
-           "                       goes there)\n"
-           "  --points FILE        one row per Poincare sample: the DTE and the states\n"
-           "  --constant-torque    hold the [operating] torque instead of its power (Tables\n"
-           "                       4-7 give 200 kW: by default the torque is P / w at each Omega)\n"
-           "  --json               one JSON document on stdout\n"
-           "  --allow-failed       exit 0 even when points failed (they are kept in the\n"
-           "                       outputs as class failed with their message either way)\n");
+           "Each point continues from its neighbour's final state.\n\n");
+    cli_opts_help(&sweep_cmd, 21);
     return CLI_EXIT_OK;
 }
 
@@ -154,16 +203,6 @@ show_progress(size_t done, size_t total, void *ctx)
     fflush(stderr);
 }
 
-/* A whole number in [lo, hi] from option opt, or a usage error quoting the value given. */
-static int
-whole(const char *opt, const char *text, double v, double lo, double hi)
-{
-    if (v != floor(v) || v < lo || v > hi)
-        return cli_usage_error("sweep", "%s must be a whole number from %.0f to %.0f: '%s'", opt,
-                               lo, hi, text);
-    return CLI_EXIT_OK;
-}
-
 /* What decides the numbers beyond the sweep's settings, for the journal's first line: the
  * config's bytes (FNV-1a), the load held (power or torque) and the base point. */
 static int
@@ -185,106 +224,22 @@ journal_tag(const char *config, const cli_gearsys *m, bool hold_torque, char *ta
 static int
 sweep_main(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"param", required_argument, NULL, 'p'},
-        {"from", required_argument, NULL, 'f'},
-        {"to", required_argument, NULL, 't'},
-        {"steps", required_argument, NULL, 's'},
-        {"omega", required_argument, NULL, 'w'},
-        {"direction", required_argument, NULL, 'd'},
-        {"transient-periods", required_argument, NULL, 'T'},
-        {"sample-periods", required_argument, NULL, 'S'},
-        {"lyapunov", no_argument, NULL, 'l'},
-        {"lyapunov-periods", required_argument, NULL, 'L'},
-        {"threads", required_argument, NULL, 'j'},
-        {"chains", required_argument, NULL, 'c'},
-        {"csv", required_argument, NULL, 'v'},
-        {"points", required_argument, NULL, 'P'},
-        {"json", no_argument, NULL, 'J'},
-        {"constant-torque", no_argument, NULL, 'Q'},
-        {"journal", required_argument, NULL, 'R'},
-        {"continue-from-transient", no_argument, NULL, 'X'},
-        {"allow-failed", no_argument, NULL, 'F'},
-        {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, 'V'},
-        {NULL, 0, NULL, 0},
-    };
-    const char *param = NULL, *csv = NULL, *points = NULL, *dir = "up", *journal = NULL;
-    bool from_transient = false;
-    double from = NAN, to = NAN, steps = NAN, omega = NAN, transient = 300, samples = 100;
-    double threads = 0, chains = 1, lyap_periods = 0;
-    /* The values as given, to quote the one at fault. */
-    const char *steps_s = "", *transient_s = "300", *samples_s = "100", *threads_s = "0";
-    const char *chains_s = "1", *lyap_periods_s = "0";
-    bool json = false, lyap = false, hold_torque = false, allow_failed = false;
-    int ch, bad = CLI_EXIT_OK;
-    optind = 1;
-    opterr = 0;
-    while (bad == CLI_EXIT_OK && (ch = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
-        switch (ch) {
-        case 'p': param = optarg; break;
-        case 'f':
-            bad = cli_parse_num("sweep", "--from", optarg, &from);
-            break;
-        case 't': bad = cli_parse_num("sweep", "--to", optarg, &to); break;
-        case 's':
-            steps_s = optarg;
-            bad = cli_parse_num("sweep", "--steps", optarg, &steps);
-            break;
-        case 'w': bad = cli_parse_num("sweep", "--omega", optarg, &omega); break;
-        case 'd': dir = optarg; break;
-        case 'T':
-            transient_s = optarg;
-            bad = cli_parse_num("sweep", "--transient-periods", optarg, &transient);
-            break;
-        case 'S':
-            samples_s = optarg;
-            bad = cli_parse_num("sweep", "--sample-periods", optarg, &samples);
-            break;
-        case 'l': lyap = true; break;
-        case 'L':
-            lyap_periods_s = optarg;
-            bad = cli_parse_num("sweep", "--lyapunov-periods", optarg, &lyap_periods);
-            lyap = true;
-            break;
-        case 'j':
-            threads_s = optarg;
-            bad = cli_parse_num("sweep", "--threads", optarg, &threads);
-            break;
-        case 'c':
-            chains_s = optarg;
-            bad = cli_parse_num("sweep", "--chains", optarg, &chains);
-            break;
-        case 'v': csv = optarg; break;
-        case 'P': points = optarg; break;
-        case 'J': json = true; break;
-        case 'Q': hold_torque = true; break;
-        case 'R': journal = optarg; break;
-        case 'X': from_transient = true; break;
-        case 'F': allow_failed = true; break;
-        case 'h': return usage(CLI_EXIT_OK);
-        case 'V': return cli_version();
-        case ':': return cli_usage_error("sweep", "option needs a value: '%s'", argv[optind - 1]);
-        default:  return cli_usage_error("sweep", "unknown option: '%s'", argv[optind - 1]);
-        }
-    }
-    if (bad != CLI_EXIT_OK)
+    options opt = {.from = NAN, .to = NAN, .omega = NAN, .transient = 300, .samples = 100,
+                 .chains = 1, .lyap_periods = -1};
+    int optend, bad = cli_opts_parse(&sweep_cmd, argc, argv, &opt, &optend);
+    if (bad != CLI_OPTS_GO)
         return bad;
-    if (argc - optind != 1 || !param || isnan(from) || isnan(to) || isnan(steps))
+    const char *param = opt.param, *csv = opt.csv, *points = opt.points, *journal = opt.journal;
+    double from = opt.from, to = opt.to, omega = opt.omega;
+    /* --lyapunov-periods implies --lyapunov. */
+    bool json = opt.json, lyap = opt.lyap || opt.lyap_periods >= 0;
+    bool hold_torque = opt.hold_torque, allow_failed = opt.allow_failed;
+    if (argc - optend != 1 || !param || isnan(from) || isnan(to) || opt.steps == 0)
         return usage(CLI_EXIT_USAGE);
-    /* Each count on its own, quoting the value at fault. The sample count must hold every
-     * point of the longest period looked for (16) twice (docs/sweeps.md, classification). */
-    const long samples_min = 2L * GR_PERIOD_MAX_DEFAULT;
-    if ((bad = whole("--steps", steps_s, steps, 1, (double)SWEEP_STEPS_MAX)) != CLI_EXIT_OK
-        || (bad = whole("--chains", chains_s, chains, 1, steps)) != CLI_EXIT_OK
-        || (bad = whole("--transient-periods", transient_s, transient, 0, 1e9)) != CLI_EXIT_OK
-        || (bad = whole("--sample-periods", samples_s, samples, (double)samples_min, 1e7))
-               != CLI_EXIT_OK
-        || (bad = whole("--lyapunov-periods", lyap_periods_s, lyap_periods, 0, 1e9))
-               != CLI_EXIT_OK
-        || (bad = whole("--threads", threads_s, threads, 0, GR_SWEEP_THREADS_MAX))
-               != CLI_EXIT_OK)
-        return bad;
+    long steps = opt.steps;
+    if (opt.chains > steps)
+        return cli_usage_error("sweep", "--chains must be a whole number from 1 to %ld: '%ld'",
+                               steps, opt.chains);
     /* "up" and "down" name the way the parameter goes: from --from up to --to, so a range
      * given the other way round would label a decreasing sweep "up". */
     if (from > to)
@@ -298,20 +253,13 @@ sweep_main(int argc, char **argv)
                                "stdout: '%s'", "-");
     if (journal && strcmp(journal, "-") == 0)
         return cli_usage_error("sweep", "--journal needs a file: '%s'", journal);
-    gr_sweep_dir direction;
-    if (strcmp(dir, "up") == 0)
-        direction = GR_SWEEP_UP;
-    else if (strcmp(dir, "down") == 0)
-        direction = GR_SWEEP_DOWN;
-    else if (strcmp(dir, "both") == 0)
-        direction = GR_SWEEP_BOTH;
-    else
-        return cli_usage_error("sweep", "--direction is up, down or both: '%s'", dir);
+    static const gr_sweep_dir directions[] = {GR_SWEEP_UP, GR_SWEEP_DOWN, GR_SWEEP_BOTH};
+    gr_sweep_dir direction = directions[opt.direction];
     gr_gearsys_param which;
     if (gr_gearsys_param_parse(param, &which) != GR_OK)
         return cli_usage_error("sweep", "%s", gr_errmsg());
 
-    const char *config = argv[optind];
+    const char *config = argv[optend];
     if (which == GR_GEARSYS_SPEED && !isnan(omega))
         return cli_usage_error("sweep", "--omega sets the base speed, which --param speed "
                                "sweeps over: '%g'", omega);
@@ -330,11 +278,10 @@ sweep_main(int argc, char **argv)
     double y0[GR_DYN_NSTATE];
     gr_gearsys_start(g, y0);
     gr_sweep_cfg cfg = {
-        .from = from, .to = to, .steps = (long)steps, .direction = direction,
-        .chains = (long)chains,
-        .poincare = {.transient_periods = (long)transient, .sample_periods = (long)samples},
-        .lyapunov = lyap, .lyap = {.periods = (long)lyap_periods},
-        .threads = (int)threads, .y0 = y0,
+        .from = from, .to = to, .steps = steps, .direction = direction, .chains = opt.chains,
+        .poincare = {.transient_periods = opt.transient, .sample_periods = opt.samples},
+        .lyapunov = lyap, .lyap = {.periods = opt.lyap_periods < 0 ? 0 : opt.lyap_periods},
+        .threads = (int)opt.threads, .y0 = y0,
     };
     /* A range wholly outside the parameter's domain is a usage error; a single bad value
      * inside a range stays a failed point (docs/sweeps.md). */
@@ -361,7 +308,7 @@ sweep_main(int argc, char **argv)
     clock_gettime(CLOCK_MONOTONIC, &prog.start);
     cfg.progress = show_progress;
     cfg.progress_ctx = &prog;
-    if (from_transient)
+    if (opt.from_transient)
         cfg.continue_from = GR_CONTINUE_TRANSIENT;
     gr_sweep_journal *jr = NULL;
     if (rc == GR_OK && journal) {
@@ -431,7 +378,7 @@ sweep_main(int argc, char **argv)
     } else if (rc == GR_OK && writer && on_stdout == 0) { /* stdout holds a CSV alone */
         printf("%s: sweep of %s (%s) from %g to %g, %ld steps; base Omega %.4g, backlash %.4g b_c,"
                " damping %.4g, bearing clearance %.4g b_c\n", m.gs.name, param,
-               gr_gearsys_param_label(which), from, to, (long)steps,
+               gr_gearsys_param_label(which), from, to, steps,
                gr_gearsys_get(g, GR_GEARSYS_SPEED), gr_gearsys_get(g, GR_GEARSYS_BACKLASH),
                gr_gearsys_get(g, GR_GEARSYS_DAMPING),
                gr_gearsys_get(g, GR_GEARSYS_BEARING_CLEARANCE));

@@ -19,17 +19,6 @@ const gr_ode_cfg cli_gearsys_ode = {.method = GR_ODE_ADAMS, .rtol = 1e-9, .atol 
                                     .fixed_point = true};
 
 int
-cli_parse_num(const char *cmd, const char *opt, const char *s, double *out)
-{
-    char *end;
-    double v = strtod(s, &end);
-    if (!*s || *end || !isfinite(v))
-        return cli_usage_error(cmd, "%s needs a number: '%s'", opt, s);
-    *out = v;
-    return CLI_EXIT_OK;
-}
-
-int
 cli_gearsys_open(const char *config, gr_gearsys_param which, double omega, bool hold_power,
                  cli_gearsys *out)
 {
