@@ -306,12 +306,35 @@ test_a_bad_csv_destination_is_refused_before_the_analysis(void **state)
     tu_assert_contains(r.err, "output folder does not exist: '/nonexistent-gearrig/x.csv'");
     assert_string_equal(r.out, ""); /* nothing computed, nothing printed */
     tu_run_free(&r);
-    r = tu_run("analyze", "--csv", "", "rigdata/gmbp-1.ini", NULL);
-    assert_int_equal(r.status, 2);
-    tu_run_free(&r);
-    r = tu_run("analyze", "--json", "--csv", "-", "rigdata/gmbp-1.ini", NULL);
-    assert_int_equal(r.status, 2);
-    tu_run_free(&r);
+    /* --csv "" and --csv - beside --json: test_cli.c, for every command. */
+}
+
+/* Numbers out of an option's range are usage errors naming the option and the range, never
+ * cast: 4294967297 = 2^32 + 1 read through an int cast would be 1 order. */
+static void
+test_option_values_out_of_range_are_usage_errors_naming_the_range(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *opt, *value, *message;
+    } cases[] = {
+        {"--orders", "4294967297", "--orders must be a whole number from 1 to 16: '4294967297'"},
+        {"--orders", "99999999999999999999999", "--orders must be a whole number from 1 to 16"},
+        {"--orders", "2.5", "--orders must be a whole number from 1 to 16: '2.5'"},
+        {"--lines", "0x10", "--lines must be a whole number from 1 to 16777216: '0x10'"},
+        {"--sidebands", "-1", "--sidebands must be a whole number from 0 to 5: '-1'"},
+        {"--speed-tol", "0.5", "--speed-tol must be a number in [0, 0.5): '0.5'"},
+        {"--overlap", "nan", "--overlap needs a number: 'nan'"},
+        {"--overlap", "1e999", "--overlap needs a number: '1e999'"},
+        {"--scaling", "dB", "--scaling must be peak, rms or psd: 'dB'"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        tu_result r = tu_run("analyze", "rigdata/gmbp-1.ini", cases[i].opt, cases[i].value, NULL);
+        if (r.status != 2 || !strstr(r.err, cases[i].message))
+            fail_msg("%s %s: exit %d, stderr %s", cases[i].opt, cases[i].value, r.status, r.err);
+        assert_string_equal(r.out, "");
+        tu_run_free(&r);
+    }
 }
 
 static void
@@ -631,6 +654,7 @@ main(void)
         cmocka_unit_test(test_denoise_and_csv_report_both_and_leave_the_recording_alone),
         cmocka_unit_test(test_an_output_over_an_input_is_refused_and_the_inputs_stay),
         cmocka_unit_test(test_a_bad_csv_destination_is_refused_before_the_analysis),
+        cmocka_unit_test(test_option_values_out_of_range_are_usage_errors_naming_the_range),
         cmocka_unit_test(test_clipped_pcm_is_counted_and_warned_about),
         cmocka_unit_test(test_overlap_and_lines_options_change_the_averages_and_the_csv),
         cmocka_unit_test(test_bad_input_exits_1_naming_the_file_and_line),

@@ -238,28 +238,78 @@ count_lines(const char *text)
     return n;
 }
 
+/* An argument list of up to 24 words, NULL-terminated, run through tu_run. */
+static tu_result
+run_words(const char *const *a)
+{
+    const char *v[25] = {0};
+    for (int i = 0; i < 24 && a[i]; i++)
+        v[i] = a[i];
+    return tu_run(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11],
+                  v[12], v[13], v[14], v[15], v[16], v[17], v[18], v[19], v[20], v[21], v[22],
+                  v[23], NULL);
+}
+
+/* One command that writes a CSV: its arguments before --csv, the head of its header row and
+ * the rows the arguments ask for, counted from the arguments themselves. */
+typedef struct {
+    const char *args[16];
+    const char *header; /* the CSV's first columns */
+    int rows;           /* data rows, from the arguments */
+} csv_case;
+
+static const csv_case csv_cases[] = {
+    /* 64 + 1 radii for each of the two gears (cmd_geometry.c) */
+    {{"geometry", "configs/gmbp.ini"}, "design,gear,radius_mm,", 2 * 65},
+    /* --samples 40: one row a position */
+    {{"stiffness", "--samples", "40", "configs/osg.ini"}, "fraction,", 40},
+    /* --points 5: one row a position */
+    {{"friction", "--points", "5", "configs/osg.ini"}, "position_mm,", 5},
+    /* --lines 10: lines 0..10 of the spectrum */
+    {{"analyze", "--lines", "10", "rigdata/gmbp-1.ini"}, "freq_hz,", 11},
+    /* --steps 2, upward: one row a parameter value */
+    {{"sweep", "configs/gmbp.ini", "--param", "damping", "--from", "0.05", "--to", "0.06",
+      "--steps", "2", "--transient-periods", "10", "--sample-periods", "32"},
+     "damping_ratio,direction,", 2},
+};
+
+/* Every command with --csv: "-" beside --json is refused before any work (both would
+ * write stdout and the document would no longer parse), "-" alone leaves stdout to the CSV,
+ * and an empty name is refused. */
 static void
 test_csv_on_stdout_is_alone_there_and_refused_beside_json(void **state)
 {
     (void)state;
-    /* Both would write stdout: the document would no longer parse. */
-    tu_result r = tu_run("geometry", "--json", "--csv", "-", "configs/gmbp.ini", NULL);
-    assert_int_equal(r.status, 2);
-    tu_assert_contains(r.err, "--csv - and --json");
-    assert_string_equal(r.out, "");
-    tu_run_free(&r);
-    /* Without --json stdout holds the CSV alone: a header and 64 + 1 radii per gear. */
-    r = tu_run("geometry", "--csv", "-", "configs/gmbp.ini", NULL);
-    assert_int_equal(r.status, 0);
-    assert_int_equal(strncmp(r.out, "design,gear,radius_mm,", 22), 0);
-    assert_int_equal(count_lines(r.out), 1 + 2 * 65);
-    assert_null(strstr(r.out, "contact ratio"));
-    tu_run_free(&r);
-    /* An empty name is refused before anything is computed. */
-    r = tu_run("geometry", "--csv", "", "configs/gmbp.ini", NULL);
-    assert_int_equal(r.status, 2);
-    tu_assert_contains(r.err, "--csv needs a file name");
-    tu_run_free(&r);
+    for (size_t c = 0; c < sizeof csv_cases / sizeof csv_cases[0]; c++) {
+        const csv_case *k = &csv_cases[c];
+        const char *a[24] = {0};
+        size_t n = 0;
+        while (k->args[n]) {
+            a[n] = k->args[n];
+            n++;
+        }
+        a[n] = "--csv";
+        a[n + 1] = "-";
+        a[n + 2] = "--json";
+        tu_result r = run_words(a);
+        if (r.status != 2 || !strstr(r.err, "--csv -") || !strstr(r.err, "--json"))
+            fail_msg("%s --csv - --json: exit %d, stderr %s", k->args[0], r.status, r.err);
+        assert_string_equal(r.out, "");
+        tu_run_free(&r);
+        a[n + 2] = NULL;
+        r = run_words(a);
+        if (r.status != 0 || strncmp(r.out, k->header, strlen(k->header)) != 0)
+            fail_msg("%s --csv -: exit %d, stdout begins %.60s", k->args[0], r.status, r.out);
+        if (count_lines(r.out) != 1 + k->rows)
+            fail_msg("%s --csv -: %d lines, expected %d", k->args[0], count_lines(r.out),
+                     1 + k->rows);
+        tu_run_free(&r);
+        a[n + 1] = "";
+        r = run_words(a);
+        if (r.status != 2 || !strstr(r.err, "--csv needs a file name"))
+            fail_msg("%s --csv '': exit %d, stderr %s", k->args[0], r.status, r.err);
+        tu_run_free(&r);
+    }
 }
 
 static void

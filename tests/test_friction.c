@@ -563,37 +563,6 @@ test_cli_refuses_bad_input_with_its_name(void **state)
     tu_run_free(&r);
 }
 
-
-/* Lines in a text (each ends in a newline). */
-static int
-count_lines(const char *text)
-{
-    int n = 0;
-    for (const char *p = text; *p; p++)
-        n += *p == '\n';
-    return n;
-}
-
-static void
-test_cli_csv_on_stdout_is_alone_there_and_refused_beside_json(void **state)
-{
-    (void)state;
-    tu_result r = tu_run("friction", "--json", "--csv", "-", "configs/osg.ini", NULL);
-    assert_int_equal(r.status, 2);
-    tu_assert_contains(r.err, "--csv - and --json");
-    assert_string_equal(r.out, "");
-    tu_run_free(&r);
-    /* A header and one row per point, nothing else. */
-    r = tu_run("friction", "--points", "5", "--csv", "-", "configs/osg.ini", NULL);
-    assert_int_equal(r.status, 0);
-    assert_int_equal(strncmp(r.out, "position_mm,", 12), 0);
-    assert_int_equal(count_lines(r.out), 6);
-    tu_run_free(&r);
-    r = tu_run("friction", "--csv", "", "configs/osg.ini", NULL);
-    assert_int_equal(r.status, 2);
-    tu_run_free(&r);
-}
-
 int
 main(void)
 {
@@ -614,7 +583,6 @@ main(void)
         cmocka_unit_test(test_cli_json_has_the_issue_keys_and_consistent_values),
         cmocka_unit_test(test_cli_one_model_condition_and_csv),
         cmocka_unit_test(test_cli_refuses_bad_input_with_its_name),
-        cmocka_unit_test(test_cli_csv_on_stdout_is_alone_there_and_refused_beside_json),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

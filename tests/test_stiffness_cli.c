@@ -175,17 +175,6 @@ test_input_config_is_not_modified(void **state)
     free(after);
 }
 
-
-/* Lines in a text (each ends in a newline). */
-static int
-count_lines(const char *text)
-{
-    int n = 0;
-    for (const char *p = text; *p; p++)
-        n += *p == '\n';
-    return n;
-}
-
 static void
 test_samples_against_order_from_options_is_a_usage_error(void **state)
 {
@@ -221,25 +210,6 @@ test_samples_against_order_from_options_is_a_usage_error(void **state)
     tu_run_free(&r);
 }
 
-static void
-test_csv_on_stdout_is_alone_there_and_refused_beside_json(void **state)
-{
-    (void)state;
-    tu_result r = tu_run("stiffness", "--json", "--csv", "-", "configs/osg.ini", NULL);
-    assert_int_equal(r.status, 2);
-    assert_string_equal(r.out, "");
-    tu_run_free(&r);
-    /* A header and one row per sample, nothing else. */
-    r = tu_run("stiffness", "--samples", "40", "--csv", "-", "configs/osg.ini", NULL);
-    assert_int_equal(r.status, 0);
-    assert_int_equal(strncmp(r.out, "fraction,", 9), 0);
-    assert_int_equal(count_lines(r.out), 41);
-    tu_run_free(&r);
-    r = tu_run("stiffness", "--csv", "", "configs/osg.ini", NULL);
-    assert_int_equal(r.status, 2);
-    tu_run_free(&r);
-}
-
 int
 main(void)
 {
@@ -250,7 +220,6 @@ main(void)
         cmocka_unit_test(test_bad_use_exits_two_and_bad_input_one),
         cmocka_unit_test(test_input_config_is_not_modified),
         cmocka_unit_test(test_samples_against_order_from_options_is_a_usage_error),
-        cmocka_unit_test(test_csv_on_stdout_is_alone_there_and_refused_beside_json),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -93,8 +93,8 @@ test_ranges_given_downward_or_outside_the_domain_are_usage_errors(void **state)
     const char *oms[] = {"sweep", "configs/gmbp.ini", "--param", "speed", "--from", "1",
                          "--to", "2", "--steps", "2", "--omega", "1.5", NULL};
     assert_usage(run_args(oms), "--omega sets the base speed");
-    /* Two outputs cannot share stdout. */
-    assert_usage(sweep4("configs/gmbp.ini", "--csv", "-", "--json", NULL), "stdout");
+    /* Two outputs cannot share stdout (--csv - beside --json: test_cli.c). */
+    assert_usage(sweep4("configs/gmbp.ini", "--points", "-", "--json", NULL), "stdout");
 }
 
 /* An output in a missing folder fails at once, naming it, not after the sweep. The sweep

@@ -245,6 +245,8 @@ sweep_main(int argc, char **argv)
     if (from > to)
         return cli_usage_error("sweep", "--from must not exceed --to (sweep downward with "
                                "--direction down): '%g'", from);
+    if (csv && !csv[0])
+        return cli_check_csv("sweep", csv, json);
     /* Only one output can have stdout. */
     int on_stdout = (json ? 1 : 0) + (cli_csv_on_stdout(csv) ? 1 : 0)
                     + (cli_csv_on_stdout(points) ? 1 : 0);
