@@ -37,6 +37,11 @@ test_conversions_follow_the_exact_inch_and_pound(void **state)
     REL(gr_m_to_uin(1e-6), 39.37007874, 1e-9);
     /* Table 3's 27.4365 cP is 0.0274365 Pa*s. */
     REL(gr_pa_s_to_cp(0.0274365), 27.4365, 1e-12);
+    /* The speeds of units.h: 1500 rpm is 25 rev/s; 30 teeth at 1500 rpm mesh 750 times a
+     * second; 60 rpm is 2 pi rad/s and back. */
+    REL(gr_rpm_to_hz(1500.0), 25.0, 1e-15);
+    REL(gr_mesh_freq_hz(30, 1500.0), 750.0, 1e-15);
+    REL(gr_rad_s_to_rpm(2.0 * GR_PI), 60.0, 1e-15);
 }
 
 static void

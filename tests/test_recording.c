@@ -102,6 +102,9 @@ test_float_wav_written_by_gearrig_reads_back_with_its_sidecar(void **state)
     assert_int_equal(rec.nch, 2);
     assert_int_equal(rec.file_channels, 2);
     assert_int_equal(rec.provenance, GR_PROVENANCE_SYNTHETIC);
+    /* The name read back is the sidecar's word (both words of its schema). */
+    assert_string_equal(gr_provenance_name(rec.provenance), "synthetic");
+    assert_string_equal(gr_provenance_name(GR_PROVENANCE_MEASURED), "measured");
     assert_int_equal(rec.pinion_teeth, 30);
     assert_string_equal(rec.ch[1].name, "out-x");
     assert_string_equal(rec.ch[1].location, "output-bearing-cover");

@@ -3,7 +3,7 @@
  * Each model is written once in the units its authors used, as a plain function of their
  * variables (the _authors_ functions below), and once at the SI boundary, where a
  * gr_contact (kinematics.h) is converted, once, into those units (gr_friction_mu). The
- * conversions are functions of their own so that each can be tested.
+ * conversions are functions of their own in units.h, so that each can be tested.
  *
  *   Coulomb (Eqs. 3-4): mu = mu_0 sign(v_s), mu_0 = 0.12 (w_t Ra / (eta v_sum rho_red))^0.25
  *     at the pitch point: the ISO/TR 13989-2 (DIN 3990-4) mean friction coefficient, with
@@ -69,12 +69,8 @@ double gr_mu_benedict_kelly_authors(double w_lbf_per_in, double eta_cp, double v
 double gr_mu_xu_authors(double p_h_gpa, double sr, double eta_mpa_s, double v_e_m_s,
                         double r_m, double s_um);
 
-/* ---- the unit conversions at the boundary (exact by definition of the inch and pound) ---- */
-
-double gr_m_s_to_in_s(double v_m_s);             /* 1 in = 0.0254 m */
-double gr_n_per_m_to_lbf_per_in(double w_n_m);   /* 1 lbf = 4.4482216152605 N */
-double gr_m_to_uin(double x_m);                  /* micro-inches */
-double gr_pa_s_to_cp(double eta_pa_s);           /* 1 cP = 1 mPa*s = 1e-3 Pa*s */
+/* The unit conversions at the boundary (m/s to in/s, N/m to lbf/in, m to micro-inch, Pa*s
+ * to cP) are in units.h with the others. */
 
 /* ---- SI boundary ---- */
 

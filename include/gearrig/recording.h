@@ -153,5 +153,7 @@ int gr_rec_writer_commit(gr_rec_writer *w);  /* frees w either way */
 void gr_rec_writer_abort(gr_rec_writer *w);  /* NULL is a no-op */
 
 const char *gr_accel_unit_name(gr_accel_unit u); /* "m/s^2" or "g" */
+/* "measured" or "synthetic": the sidecar's word, and the one every output uses. */
+const char *gr_provenance_name(gr_provenance p);
 
 #endif

@@ -17,9 +17,28 @@ static inline double gr_deg_to_rad(double deg) { return deg * (GR_PI / 180.0); }
 static inline double gr_rad_to_deg(double rad) { return rad * (180.0 / GR_PI); }
 /* Shaft speed: revolutions per minute to radians per second. */
 static inline double gr_rpm_to_rad_s(double rpm) { return rpm * (2.0 * GR_PI / 60.0); }
+static inline double gr_rad_s_to_rpm(double w_rad_s) { return w_rad_s * 60.0 / (2.0 * GR_PI); }
+/* Shaft speed: revolutions per minute to revolutions per second [Hz]. */
+static inline double gr_rpm_to_hz(double rpm) { return rpm / 60.0; }
+/* The mesh frequency of a gear of `teeth` teeth turning at rpm: f_mesh = z n / 60 [Hz]. */
+static inline double gr_mesh_freq_hz(int teeth, double rpm) { return teeth * rpm / 60.0; }
 static inline double gr_gpa_to_pa(double gpa) { return gpa * 1e9; }
 /* Dynamic viscosity: centipoise (= mPa*s) to Pa*s. */
 static inline double gr_cp_to_pa_s(double cp) { return cp * 1e-3; }
 static inline double gr_kw_to_w(double kw) { return kw * 1e3; }
+/* Dynamic viscosity: Pa*s to centipoise. */
+static inline double gr_pa_s_to_cp(double eta_pa_s) { return eta_pa_s * 1e3; }
+
+/* The inch-pound units of the friction models' authors (friction.h), exact by the
+ * definitions of the inch (0.0254 m) and the pound-force (4.4482216152605 N). */
+#define GR_M_PER_IN 0.0254
+#define GR_N_PER_LBF 4.4482216152605
+static inline double gr_m_s_to_in_s(double v_m_s) { return v_m_s / GR_M_PER_IN; }
+static inline double gr_n_per_m_to_lbf_per_in(double w_n_m)
+{
+    return w_n_m * GR_M_PER_IN / GR_N_PER_LBF;
+}
+/* Lengths in micro-inches (surface roughness). */
+static inline double gr_m_to_uin(double x_m) { return x_m / GR_M_PER_IN * 1e6; }
 
 #endif

@@ -24,6 +24,7 @@
 #include "gearrig/outfile.h"
 #include "gearrig/recording.h"
 #include "gearrig/spectrum.h"
+#include "gearrig/units.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -181,8 +182,7 @@ write_json(const result *r)
     gr_json_add_string(root, "recording", rec->sidecar);
     gr_json_add_string(root, "file", rec->path);
     gr_json_add_string(root, "format", rec->format);
-    gr_json_add_string(root, "provenance",
-                       rec->provenance == GR_PROVENANCE_SYNTHETIC ? "synthetic" : "measured");
+    gr_json_add_string(root, "provenance", gr_provenance_name(rec->provenance));
     gr_json_add_string(root, "source", rec->source);
     gr_json_add_number(root, "file_fs_hz", rec->fs_hz);
     gr_json_add_int(root, "file_frames", (long)rec->frames);
@@ -244,7 +244,7 @@ write_text(const result *r)
 {
     const gr_recording *rec = r->rec;
     printf("%s: %s, %s, %lld frames at %g Hz (%.1f s)\n", rec->sidecar, rec->format,
-           rec->provenance == GR_PROVENANCE_SYNTHETIC ? "synthetic" : "measured",
+           gr_provenance_name(rec->provenance),
            rec->frames, rec->fs_hz, (double)rec->frames / rec->fs_hz);
     printf("analysis: %g Hz%s, N %zu, %zu lines of %g Hz, Hann, %zu averages (%g %% overlap)\n",
            r->a->fs_hz, r->a->resampled ? " (resampled)" : "", r->a->nfft, r->a->lines, r->a->df_hz,
@@ -367,8 +367,8 @@ analyze(const char *sidecar, const options *o)
         goto out;
     r.rec = rec;
     r.o = o;
-    r.shaft_hz = r.rpm / 60.0;
-    r.mesh_hz = r.teeth * r.shaft_hz;
+    r.shaft_hz = gr_rpm_to_hz(r.rpm);
+    r.mesh_hz = gr_mesh_freq_hz(r.teeth, r.rpm);
     gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(r.mesh_hz, r.shaft_hz);
     cfg.orders = (int)o->orders;
     cfg.sidebands = (int)o->sidebands;

@@ -17,6 +17,7 @@
 #include "gearrig/compare.h"
 #include "gearrig/error.h"
 #include "gearrig/json.h"
+#include "gearrig/units.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -74,8 +75,8 @@ open_side(const char *path, side *s)
     if (teeth <= 0 || !(rpm > 0.0))
         return gr_error(GR_EINVAL, "%s: no mesh frequency: give gear and condition, or "
                         "pinion_teeth and speed_rpm: '%s'", path, "[recording]");
-    s->mesh_hz = teeth * rpm / 60.0;
-    s->cfg = (gr_analysis_cfg)GR_ANALYSIS_DEFAULTS(s->mesh_hz, rpm / 60.0);
+    s->mesh_hz = gr_mesh_freq_hz(teeth, rpm);
+    s->cfg = (gr_analysis_cfg)GR_ANALYSIS_DEFAULTS(s->mesh_hz, gr_rpm_to_hz(rpm));
     return gr_analysis_run(&s->rec, &s->cfg, &s->an);
 }
 
@@ -119,8 +120,7 @@ static void
 side_json(gr_json *o, const side *s)
 {
     gr_json_add_string(o, "recording", s->rec.sidecar);
-    gr_json_add_string(o, "provenance",
-                       s->rec.provenance == GR_PROVENANCE_SYNTHETIC ? "synthetic" : "measured");
+    gr_json_add_string(o, "provenance", gr_provenance_name(s->rec.provenance));
     gr_json_add_string(o, "source", s->rec.source);
     gr_json_add_number(o, "mesh_freq_hz", s->mesh_hz);
     gr_json_add_number(o, "fs_hz", gr_analysis_get(s->an)->fs_hz);
@@ -227,8 +227,8 @@ cmd_compare(int argc, char **argv)
         gr_json_free(root);
     } else if (rc == GR_OK) {
         printf("first:  %s (%s), mesh %.4f Hz\nsecond: %s (%s), mesh %.4f Hz\n",
-               a->rec.sidecar, a->rec.provenance ? "synthetic" : "measured", a->mesh_hz,
-               b->rec.sidecar, b->rec.provenance ? "synthetic" : "measured", b->mesh_hz);
+               a->rec.sidecar, gr_provenance_name(a->rec.provenance), a->mesh_hz,
+               b->rec.sidecar, gr_provenance_name(b->rec.provenance), b->mesh_hz);
         for (size_t i = 0; i < cmp->n; i++) {
             const gr_compare_channel *c = &cmp->ch[i];
             const char *u = gr_accel_unit_name(a->rec.ch[c->ch_a].unit);

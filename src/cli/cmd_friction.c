@@ -150,8 +150,8 @@ write_json(const run *r)
     else
         gr_json_add_null(opj, "condition");
     gr_json_add_number(opj, "pinion_torque_N_m", r->op.pinion_torque_n_m);
-    gr_json_add_number(opj, "pinion_speed_rpm", r->op.pinion_speed_rad_s * 60.0 / (2.0 * GR_PI));
-    gr_json_add_number(opj, "wheel_speed_rpm", r->op.wheel_speed_rad_s * 60.0 / (2.0 * GR_PI));
+    gr_json_add_number(opj, "pinion_speed_rpm", gr_rad_s_to_rpm(r->op.pinion_speed_rad_s));
+    gr_json_add_number(opj, "wheel_speed_rpm", gr_rad_s_to_rpm(r->op.wheel_speed_rad_s));
     gr_json_add_number(opj, "power_kW", r->op.pinion_torque_n_m * r->op.pinion_speed_rad_s
                                             * 1e-3);
     gr_json_add_number(opj, "normal_load_N", r->op.normal_load_n);
@@ -236,7 +236,7 @@ print_text(const run *r)
     printf("%s (%s), tooth friction along the path of contact\n", r->gs->name, r->path);
     printf("operating point (%s): %.4g N*m at %.6g rpm (%.6g kW), normal load %.6g N\n",
            condition_text(r), r->op.pinion_torque_n_m,
-           r->op.pinion_speed_rad_s * 60.0 / (2.0 * GR_PI),
+           gr_rad_s_to_rpm(r->op.pinion_speed_rad_s),
            r->op.pinion_torque_n_m * r->op.pinion_speed_rad_s * 1e-3, r->op.normal_load_n);
     printf("lubricant %.6g cP, RMS roughness %.4g um; path %+.4f to %+.4f mm from P, "
            "N1N2 %.4f mm\n", gr_pa_s_to_cp(r->params.viscosity_pa_s),

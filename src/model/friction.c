@@ -16,9 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define M_PER_IN 0.0254              /* exact, by definition of the inch */
-#define N_PER_LBF 4.4482216152605    /* exact, by definition of the pound-force */
-
 static const char *const model_names[GR_FRICTION_NMODELS] = {
     "coulomb", "buckingham", "benedict_kelly", "ehl",
 };
@@ -45,32 +42,6 @@ gr_friction_model_parse(const char *name, gr_friction_model *out)
         }
     return gr_error(GR_EINVAL, "unknown friction model (coulomb, buckingham, benedict_kelly "
                     "or ehl): '%s'", name ? name : "(null)");
-}
-
-/* ---- conversions ---- */
-
-double
-gr_m_s_to_in_s(double v_m_s)
-{
-    return v_m_s / M_PER_IN;
-}
-
-double
-gr_n_per_m_to_lbf_per_in(double w_n_m)
-{
-    return w_n_m * M_PER_IN / N_PER_LBF;
-}
-
-double
-gr_m_to_uin(double x_m)
-{
-    return x_m / M_PER_IN * 1e6;
-}
-
-double
-gr_pa_s_to_cp(double eta_pa_s)
-{
-    return eta_pa_s * 1e3;
 }
 
 /* ---- the models, authors' units ---- */

@@ -67,6 +67,12 @@ gr_accel_unit_name(gr_accel_unit u)
     return u == GR_UNIT_G ? "g" : "m/s^2";
 }
 
+const char *
+gr_provenance_name(gr_provenance p)
+{
+    return p == GR_PROVENANCE_SYNTHETIC ? "synthetic" : "measured";
+}
+
 static void
 warn(gr_recording *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
@@ -545,8 +551,7 @@ write_sidecar(FILE *f, const gr_rec_writer *w)
     const gr_rec_write_cfg *c = &w->cfg;
     fprintf(f, "; sidecar written by gearrig: what the recording beside it is\n[recording]\n");
     fprintf(f, "file = %s\n", w->audio_name);
-    fprintf(f, "provenance = %s\n", c->provenance == GR_PROVENANCE_SYNTHETIC ? "synthetic"
-                                                                           : "measured");
+    fprintf(f, "provenance = %s\n", gr_provenance_name(c->provenance));
     fprintf(f, "source = %s\n", c->source && *c->source ? c->source : "gearrig");
     fprintf(f, "fs_hz = %.17g\n", c->fs_hz);
     if (c->gear)
