@@ -134,6 +134,51 @@ test_analyze_json_reads_a_float_wav_with_the_papers_settings(void **state)
     tu_rmdir(dir);
 }
 
+/* The JSON gives every acceleration in m/s^2 under a `_m_s2` key, whatever the channel's
+ * unit, and under the old key in the channel's unit (amp_unit) for one release: a 0.5 g tone
+ * on the mesh line reads 0.5 as amp_peak and 0.5 x 9.80665 m/s^2 (g by definition) as
+ * amp_peak_m_s2; a channel in m/s^2 reads alike under both. */
+static void
+test_json_accelerations_are_in_m_s2_with_the_old_keys_in_the_channel_unit(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    gr_channel_desc ch[2] = {
+        {1, "in-g", "output-bearing-cover", "y", GR_UNIT_G, 1.0},
+        {2, "in-si", "input-bearing-cover", "x", GR_UNIT_M_S2, 1.0},
+    };
+    gr_rec_write_cfg c = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "tests/test_analyze_cli.c",
+                          4096, NULL, NULL, 30, 750, 2, ch};
+    gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "g.ini"), "g.wav", &c);
+    assert_non_null(w);
+    size_t n = 8192 * 4;
+    double *x = malloc(2 * n * sizeof *x);
+    assert_non_null(x);
+    for (size_t i = 0; i < n; i++) /* 375 Hz lies on a bin: 750 x 0.5 Hz */
+        x[2 * i] = x[2 * i + 1] = 0.5 * cos(6.283185307179586 * 375.0 * (double)i / 4096.0);
+    assert_int_equal(gr_rec_writer_write(w, x, n), GR_OK);
+    assert_int_equal(gr_rec_writer_commit(w), GR_OK);
+    free(x);
+    gr_json *j = run_json(tu_path(dir, "g.ini"), NULL);
+    const gr_json *chs = gr_json_get(j, "channels");
+    const double g = 9.80665;
+    for (size_t k = 0; k < 2; k++) {
+        const gr_json *o = gr_json_at(chs, k);
+        double scale = k == 0 ? g : 1.0;
+        assert_string_equal(gr_json_string(gr_json_get(o, "amp_unit")), k == 0 ? "g" : "m/s^2");
+        const gr_json *h1 = gr_json_at(gr_json_get(o, "harmonics"), 0);
+        /* On a bin the Hann window reads the peak; the float WAV stores it to 2^-24. */
+        double a = num(h1, "amp_peak"), a_si = num(h1, "amp_peak_m_s2");
+        if (fabs(a - 0.5) > 1e-6 || fabs(a_si - 0.5 * scale) > 1e-6 * scale)
+            fail_msg("channel %zu: amp_peak %.9g, amp_peak_m_s2 %.9g", k, a, a_si);
+        assert_true(fabs(num(h1, "amp_rms_m_s2") - num(h1, "amp_rms") * scale) < 1e-12);
+        assert_true(fabs(num(o, "rms_m_s2") - num(o, "rms") * scale) < 1e-12);
+        assert_true(fabs(num(o, "band_rms_m_s2") - num(o, "band_rms") * scale) < 1e-12);
+    }
+    gr_json_free(j);
+    tu_rmdir(dir);
+}
+
 static void
 test_mesh_frequency_comes_from_the_gear_config_and_condition(void **state)
 {
@@ -649,6 +694,7 @@ main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_analyze_json_reads_a_float_wav_with_the_papers_settings),
+        cmocka_unit_test(test_json_accelerations_are_in_m_s2_with_the_old_keys_in_the_channel_unit),
         cmocka_unit_test(test_mesh_frequency_comes_from_the_gear_config_and_condition),
         cmocka_unit_test(test_other_rates_use_their_own_rate_or_are_resampled_and_say_so),
         cmocka_unit_test(test_denoise_and_csv_report_both_and_leave_the_recording_alone),

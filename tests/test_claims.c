@@ -9,6 +9,7 @@
 
 #include "gearrig/claims.h"
 #include "gearrig/error.h"
+#include "gearrig/json.h"
 
 #define HEAD "[claims]\nsummary = s.json\ngmbp = GMBP\nosg = OSG\n"
 
@@ -87,6 +88,48 @@ test_the_shipped_claims_file_loads(void **state)
     free(c);
 }
 
+/* The verdicts read the accelerations in m/s^2 (band_rms_m_s2) and, from a summary written
+ * before the keys carried their unit, the old band_rms. Each summary below is built so that
+ * the two keys give opposite verdicts: the _m_s2 one must win where both are there. */
+static void
+test_verdicts_read_the_m_s2_keys_and_the_old_ones_only_without_them(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    gr_claims *c = calloc(1, sizeof *c);
+    assert_int_equal(load_text(dir, HEAD "[claim.1]\nstatement = s\nwhere = w\n"
+                                          "metric = gmbp_rms_below_osg\nlocation = L\n"
+                                          "direction = y\nexpect_simulation = holds\nnote = n\n",
+                               c),
+                     GR_OK);
+    static const char *const summaries[] = {
+        /* both keys: GMBP 1 < OSG 2 m/s^2 holds; the aliases (5, 3) would say fails */
+        "{\"setups\": [{\"design\": \"GMBP\", \"condition\": \"1\", \"simulation\": "
+        "{\"channels\": [{\"location\": \"L\", \"direction\": \"y\", \"band_rms_m_s2\": 1, "
+        "\"band_rms\": 5}]}}, {\"design\": \"OSG\", \"condition\": \"1\", \"simulation\": "
+        "{\"channels\": [{\"location\": \"L\", \"direction\": \"y\", \"band_rms_m_s2\": 2, "
+        "\"band_rms\": 3}]}}]}",
+        /* the old key alone: 1 < 2 holds */
+        "{\"setups\": [{\"design\": \"GMBP\", \"condition\": \"1\", \"simulation\": "
+        "{\"channels\": [{\"location\": \"L\", \"direction\": \"y\", \"band_rms\": 1}]}}, "
+        "{\"design\": \"OSG\", \"condition\": \"1\", \"simulation\": {\"channels\": "
+        "[{\"location\": \"L\", \"direction\": \"y\", \"band_rms\": 2}]}}]}",
+    };
+    for (size_t k = 0; k < 2; k++) {
+        gr_json *doc = gr_json_parse(summaries[k]);
+        assert_non_null(doc);
+        gr_claim_result r[4];
+        memset(r, 0, sizeof r);
+        size_t n = gr_claims_evaluate(c, doc, r, 4);
+        assert_int_equal(n, 1);
+        assert_int_equal(r[0].verdict, 1);
+        assert_true(r[0].values[0] == 1.0 && r[0].values[1] == 2.0);
+        gr_json_free(doc);
+    }
+    free(c);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -95,6 +138,7 @@ main(void)
         cmocka_unit_test(test_a_claim_without_an_expectation_is_refused_naming_its_line),
         cmocka_unit_test(test_a_sweep_metric_expected_on_the_test_is_refused_naming_its_line),
         cmocka_unit_test(test_the_shipped_claims_file_loads),
+        cmocka_unit_test(test_verdicts_read_the_m_s2_keys_and_the_old_ones_only_without_them),
     };
     return cmocka_run_group_tests_name("claims", tests, NULL, NULL);
 }

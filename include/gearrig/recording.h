@@ -153,6 +153,9 @@ int gr_rec_writer_commit(gr_rec_writer *w);  /* frees w either way */
 void gr_rec_writer_abort(gr_rec_writer *w);  /* NULL is a no-op */
 
 const char *gr_accel_unit_name(gr_accel_unit u); /* "m/s^2" or "g" */
+/* A value in unit u in m/s^2 (g times 9.80665, exact by definition): the unit of every
+ * acceleration key of the JSON outputs (`_m_s2`), whatever the recording's unit. */
+double gr_accel_to_m_s2(gr_accel_unit u, double v);
 /* "measured" or "synthetic": the sidecar's word, and the one every output uses. */
 const char *gr_provenance_name(gr_provenance p);
 

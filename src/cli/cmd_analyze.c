@@ -140,10 +140,22 @@ dominant_name(int d)
     return d == 1 ? "1x" : d == 2 ? "2x" : NULL;
 }
 
+/* Every acceleration twice for one release: in m/s^2 under its `_m_s2` key, and under the old
+ * key in the channel's own unit (`amp_unit`), an alias that claims files and scripts still
+ * read (README, "JSON keys"). */
 static void
-harmonics_json(gr_json *o, const gr_harmonics *h, double rms)
+add_accel(gr_json *o, const char *key, gr_accel_unit u, double v)
 {
-    gr_json_add_number(o, "rms", rms);
+    char k[64];
+    snprintf(k, sizeof k, "%s_m_s2", key);
+    gr_json_add_number(o, k, gr_accel_to_m_s2(u, v));
+    gr_json_add_number(o, key, v);
+}
+
+static void
+harmonics_json(gr_json *o, const gr_harmonics *h, double rms, gr_accel_unit u)
+{
+    add_accel(o, "rms", u, rms);
     gr_json *arr = gr_json_add_array(o, "harmonics");
     for (size_t k = 0; k < h->n; k++) {
         const gr_harmonic *g = &h->h[k];
@@ -154,22 +166,22 @@ harmonics_json(gr_json *o, const gr_harmonics *h, double rms)
          * bin of the window (an upper bound), beyond fs/2 they are null. */
         gr_json_add_bool(e, "found", g->found && g->above_floor);
         gr_json_add_bool(e, "beyond_nyquist", !g->found);
-        gr_json_add_number(e, "noise_floor", g->found ? g->floor_amp : NAN);
+        add_accel(e, "noise_floor", u, g->found ? g->floor_amp : NAN);
         gr_json_add_number(e, "freq_hz", g->found ? g->freq_hz : NAN);
-        gr_json_add_number(e, "amp_peak", g->found ? g->amp_peak : NAN);
-        gr_json_add_number(e, "amp_rms", g->found ? g->amp_rms : NAN);
+        add_accel(e, "amp_peak", u, g->found ? g->amp_peak : NAN);
+        add_accel(e, "amp_rms", u, g->found ? g->amp_rms : NAN);
         gr_json *sb = gr_json_add_array(e, "sidebands");
         for (size_t j = 0; j < g->nsb; j++) {
             gr_json *s = gr_json_add_object(sb, NULL);
             gr_json_add_int(s, "shaft_order", g->sb[j].offset);
             gr_json_add_number(s, "freq_hz", g->sb[j].found ? g->sb[j].freq_hz : NAN);
-            gr_json_add_number(s, "amp_peak", g->sb[j].found ? g->sb[j].amp_peak : NAN);
+            add_accel(s, "amp_peak", u, g->sb[j].found ? g->sb[j].amp_peak : NAN);
         }
     }
     gr_json_add_int(o, "speed_reference_order", h->reference_order);
     gr_json_add_number(o, "speed_ratio", h->speed_ratio);
     gr_json_add_number(o, "band_hz", h->band_hz);
-    gr_json_add_number(o, "band_rms", h->band_rms);
+    add_accel(o, "band_rms", u, h->band_rms);
     gr_json_add_number(o, "share_1x_2x", h->share_1x_2x);
     gr_json_add_string(o, "dominant", dominant_name(h->dominant));
 }
@@ -224,11 +236,11 @@ write_json(const result *r)
         gr_json_add_string(o, "amp_unit", gr_accel_unit_name(d->unit));
         gr_json_add_number(o, "mesh_freq_hz", r->mesh_hz);
         gr_json_add_int(o, "clipped_samples", (long)r->a->clipped[c]);
-        harmonics_json(o, &r->a->raw[c], r->a->rms_raw[c]);
+        harmonics_json(o, &r->a->raw[c], r->a->rms_raw[c], d->unit);
         if (r->o->denoise) {
             gr_json *dn = gr_json_add_object(o, "denoised");
-            gr_json_add_number(dn, "noise_sigma", r->a->sigma[c]);
-            harmonics_json(dn, &r->a->den[c], r->a->rms_den[c]);
+            add_accel(dn, "noise_sigma", d->unit, r->a->sigma[c]);
+            harmonics_json(dn, &r->a->den[c], r->a->rms_den[c], d->unit);
         }
     }
     gr_json *wa = gr_json_add_array(root, "warnings");

@@ -127,6 +127,15 @@ side_json(gr_json *o, const side *s)
     gr_json_add_bool(o, "resampled", gr_analysis_get(s->an)->resampled);
 }
 
+/* An acceleration under its `_m_s2` key and, for one release, under its old key in the
+ * first recording's unit (`unit`), as analyze does (README, "JSON keys"). */
+static void
+add_accel(gr_json *o, const char *key_m_s2, const char *alias, gr_accel_unit u, double v)
+{
+    gr_json_add_number(o, key_m_s2, gr_accel_to_m_s2(u, v));
+    gr_json_add_number(o, alias, v);
+}
+
 static const char *
 dom(int d)
 {
@@ -197,8 +206,9 @@ cmd_compare(int argc, char **argv)
             gr_json_add_string(o, "unit_second_as_recorded",
                                gr_accel_unit_name(b->rec.ch[c->ch_b].unit));
             gr_json_add_number(o, "band_hz", gr_analysis_get(a->an)->raw[c->ch_a].band_hz);
-            gr_json_add_number(o, "band_rms_first", c->band_rms_a);
-            gr_json_add_number(o, "band_rms_second", c->band_rms_b);
+            gr_accel_unit u = a->rec.ch[c->ch_a].unit; /* both sides are in the first's */
+            add_accel(o, "band_rms_first_m_s2", "band_rms_first", u, c->band_rms_a);
+            add_accel(o, "band_rms_second_m_s2", "band_rms_second", u, c->band_rms_b);
             gr_json_add_number(o, "band_rms_diff_db", c->band_rms_db);
             gr_json_add_string(o, "dominant_first", dom(c->dominant_a));
             gr_json_add_string(o, "dominant_second", dom(c->dominant_b));
@@ -210,8 +220,8 @@ cmd_compare(int argc, char **argv)
                 gr_json_add_int(h, "order", k + 1);
                 gr_json_add_number(h, "freq_first_hz", c->freq_a[k]);
                 gr_json_add_number(h, "freq_second_hz", c->freq_b[k]);
-                gr_json_add_number(h, "amp_peak_first", c->amp_a[k]);
-                gr_json_add_number(h, "amp_peak_second", c->amp_b[k]);
+                add_accel(h, "amp_peak_first_m_s2", "amp_peak_first", u, c->amp_a[k]);
+                add_accel(h, "amp_peak_second_m_s2", "amp_peak_second", u, c->amp_b[k]);
                 gr_json_add_bool(h, "found_first", c->line_a[k]);
                 gr_json_add_bool(h, "found_second", c->line_b[k]);
                 gr_json_add_number(h, "ratio", c->ratio[k]);

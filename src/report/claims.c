@@ -2,8 +2,9 @@
  *
  * The summary is read back as JSON (json.h), so that the claims check the very numbers the
  * report shows and nothing else: summary.setups[] each with design, condition and, per
- * source, channels[] of {location, direction, band_rms, harmonics[] {order, amp_peak},
- * share_1x_2x}.
+ * source, channels[] of {location, direction, band_rms_m_s2, harmonics[] {order,
+ * amp_peak_m_s2}, share_1x_2x}; a summary of the release before has band_rms and amp_peak
+ * instead, which are read when the _m_s2 keys are absent.
  */
 #include "gearrig/claims.h"
 
@@ -156,6 +157,15 @@ find_channel(const gr_json *summary, const char *design, const char *condition, 
     return NULL;
 }
 
+/* An acceleration of the summary in m/s^2 under key_m_s2, or, from a summary written before
+ * the keys carried their unit, under its old key (one release; README, "JSON keys"). */
+static bool
+accel(const gr_json *o, const char *key_m_s2, const char *old_key, double *v)
+{
+    const gr_json *j = gr_json_get(o, key_m_s2);
+    return gr_json_number(j ? j : gr_json_get(o, old_key), v);
+}
+
 static bool
 harmonic(const gr_json *ch, int order, double *amp)
 {
@@ -163,7 +173,7 @@ harmonic(const gr_json *ch, int order, double *amp)
     for (size_t i = 0; i < gr_json_size(hs); i++) {
         double o;
         if (gr_json_number(gr_json_get(gr_json_at(hs, i), "order"), &o) && (int)o == order)
-            return gr_json_number(gr_json_get(gr_json_at(hs, i), "amp_peak"), amp);
+            return accel(gr_json_at(hs, i), "amp_peak_m_s2", "amp_peak", amp);
     }
     return false;
 }
@@ -202,8 +212,8 @@ judge(const gr_claims *c, const gr_claim *k, const gr_json *summary, const char 
     const gr_json *o = find_channel(summary, c->osg, cond, src, k->location, k->direction);
     double a, b, a2, b2;
     if (strcmp(k->metric, "gmbp_rms_below_osg") == 0) {
-        if (!g || !o || !gr_json_number(gr_json_get(g, "band_rms"), &a)
-            || !gr_json_number(gr_json_get(o, "band_rms"), &b))
+        if (!g || !o || !accel(g, "band_rms_m_s2", "band_rms", &a)
+            || !accel(o, "band_rms_m_s2", "band_rms", &b))
             return -1;
         add_value(r, "gmbp_band_rms", a);
         add_value(r, "osg_band_rms", b);

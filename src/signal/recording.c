@@ -67,6 +67,12 @@ gr_accel_unit_name(gr_accel_unit u)
     return u == GR_UNIT_G ? "g" : "m/s^2";
 }
 
+double
+gr_accel_to_m_s2(gr_accel_unit u, double v)
+{
+    return u == GR_UNIT_G ? v * GR_STANDARD_GRAVITY_M_S2 : v;
+}
+
 const char *
 gr_provenance_name(gr_provenance p)
 {
