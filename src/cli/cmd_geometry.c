@@ -4,6 +4,9 @@
  * this for the GMBP and the OSG). --json writes one document: an object for one config,
  * an array of them for several. --csv writes each gear's tooth thickness from its root
  * (or base circle) to its tip. --schema lists every key a gear config may hold.
+ *
+ * The table and the JSON show the same fields of each gear and of each pair: one field
+ * table of each (gear_fields, pair_fields) feeds both, so that a field is added once.
  */
 #include "cli.h"
 #include "options.h"
@@ -96,12 +99,17 @@ gear_row(const table *t, const char *label, const char *fmt,
     printf("\n");
 }
 
+/* A row of words: word(gear), or "yes"/"no" of flag(gear) when word is NULL. */
 static void
-gear_text_row(const table *t, const char *label, const char *(*get)(const gr_gear_geom *))
+gear_text_row(const table *t, const char *label, const char *(*word)(const gr_gear_geom *),
+              bool (*flag)(const gr_gear_geom *))
 {
     printf("%-*s", LABEL_W, label);
-    for (size_t i = 0; i < t->n; i++)
-        printf("%*s%*s", COL_W, get(&t->sets[i].geom.pinion), COL_W, get(&t->sets[i].geom.wheel));
+    for (size_t i = 0; i < t->n; i++) {
+        const gr_gear_geom *p = &t->sets[i].geom.pinion, *w = &t->sets[i].geom.wheel;
+        printf("%*s%*s", COL_W, word ? word(p) : yes_no(flag(p)), COL_W,
+               word ? word(w) : yes_no(flag(w)));
+    }
     printf("\n");
 }
 
@@ -162,9 +170,53 @@ t_rule(const gr_gear_geom *g)
     return g->tip_source == GR_TIP_CONSTANT_CLEARANCE ? "clearance"
                                                       : gr_tip_rule_name(g->tip_source);
 }
-static const char *t_rootb(const gr_gear_geom *g) { return yes_no(g->root_below_base); }
-static const char *t_under(const gr_gear_geom *g) { return yes_no(g->undercut); }
-static const char *t_interf(const gr_gear_geom *g) { return yes_no(g->involute_interference); }
+static const char *j_rule(const gr_gear_geom *g) { return gr_tip_rule_name(g->tip_source); }
+static bool f_rootb(const gr_gear_geom *g) { return g->root_below_base; }
+static bool f_under(const gr_gear_geom *g) { return g->undercut; }
+static bool f_interf(const gr_gear_geom *g) { return g->involute_interference; }
+GEAR_GET(g_spitch, gr_m_to_mm(g->pitch_thickness_m))
+
+/* The fields of a gear, in the order the table and the JSON show them: one entry feeds the
+ * text row (label; NULL: JSON only) and the JSON key (NULL: text only). A number has its
+ * text format; a yes/no (flag) reads "yes"/"no" in text and a bool in JSON; a word has its
+ * text and its JSON string. */
+typedef struct {
+    const char *label, *key;
+    const char *fmt;
+    double (*num)(const gr_gear_geom *, const gr_gear_spec *);
+    bool integer; /* the JSON number is an int */
+    bool (*flag)(const gr_gear_geom *);
+    const char *(*word)(const gr_gear_geom *), *(*jword)(const gr_gear_geom *);
+} gear_field;
+
+/* A number's entry: text label (NULL: JSON only), JSON key, text format, getter. */
+#define NUM(L, K, F, G) {.label = L, .key = K, .fmt = F, .num = G}
+
+static const gear_field gear_fields[] = {
+    {.label = "teeth z", .key = "teeth", .fmt = "%*.0f", .num = g_teeth, .integer = true},
+    NUM("module m [mm]", "module_mm", "%*.4f", g_module),
+    NUM("pressure angle alpha [deg]", "pressure_angle_deg", "%*.4f", g_alpha),
+    NUM("profile shift x", "profile_shift_coef", "%*.4f", g_shift),
+    NUM("addendum coefficient h_a*", "addendum_coef", "%*.3f", g_ha),
+    NUM("clearance coefficient c*", "clearance_coef", "%*.3f", g_c),
+    NUM("reference radius [mm]", "reference_radius_mm", "%*.4f", g_ref),
+    NUM("base radius [mm]", "base_radius_mm", "%*.4f", g_base),
+    NUM("operating pitch radius [mm]", "pitch_radius_mm", "%*.4f", g_pitch),
+    NUM("tip radius [mm]", "tip_radius_mm", "%*.4f", g_tip),
+    {.label = "  tip set by", .key = "tip_source", .word = t_rule, .jword = j_rule},
+    NUM("root radius [mm]", "root_radius_mm", "%*.4f", g_root),
+    {.label = "  root inside base circle", .key = "root_below_base", .flag = f_rootb},
+    NUM("form radius (involute start) [mm]", "form_radius_mm", "%*.4f", g_form),
+    NUM("lowest contact radius [mm]", "lowest_contact_radius_mm", "%*.4f", g_lowest),
+    NUM("thickness at reference [mm]", "reference_thickness_mm", "%*.4f", g_sref),
+    NUM(NULL, "pitch_thickness_mm", "%*.4f", g_spitch),
+    NUM("tip thickness [mm]", "tip_thickness_mm", "%*.4f", g_stip),
+    NUM("tip thickness / module", "tip_thickness_per_module", "%*.3f", g_stip_m),
+    NUM("tip-to-root clearance [mm]", "tip_clearance_mm", "%*.4f", g_clear),
+    NUM("x for no undercut, at least", "min_profile_shift_no_undercut", "%*.4f", g_xmin),
+    {.label = "undercut", .key = "undercut", .flag = f_under},
+    {.label = "involute interference", .key = "involute_interference", .flag = f_interf},
+};
 
 #define PAIR_GET(fn, expr)                                                                      \
     static double fn(const gr_gearset *s)                                                       \
@@ -187,6 +239,38 @@ PAIR_GET(p_lambda, p->beyond_pitch_coefficient)
 PAIR_GET(p_lambda_pub, s->beyond_pitch_published)
 PAIR_GET(p_jt, gr_m_to_um(p->backlash_circ_m))
 PAIR_GET(p_jn, gr_m_to_um(p->backlash_normal_m))
+PAIR_GET(p_dpb, gr_m_to_um(p->base_pitch_mismatch_m))
+static bool f_beyond(const gr_gearset *s) { return s->geom.beyond_pitch_point; }
+static const char *j_definition(const gr_gearset *s) { (void)s; return gr_beyond_pitch_definition; }
+
+/* The fields of a pair, as gear_field: one entry feeds its text row and its JSON key. */
+typedef struct {
+    const char *label, *key;
+    const char *fmt;
+    double (*num)(const gr_gearset *);
+    bool (*flag)(const gr_gearset *);
+    const char *(*jword)(const gr_gearset *); /* JSON only */
+} pair_field;
+
+static const pair_field pair_fields[] = {
+    NUM("base pitch p_b [mm]", "base_pitch_mm", "%.4f", p_pb),
+    NUM(NULL, "base_pitch_mismatch_um", "%.4f", p_dpb),
+    NUM("working pressure angle [deg]", "working_pressure_angle_deg", "%.4f", p_aw),
+    NUM("centre distance a' [mm]", "center_distance_mm", "%.4f", p_a),
+    NUM("reference centre distance [mm]", "reference_center_distance_mm", "%.4f", p_a0),
+    NUM("face width [mm]", "face_width_mm", "%.2f", p_b),
+    NUM("line of action N1N2 [mm]", "line_of_action_mm", "%.4f", p_loa),
+    NUM("path start, from P [mm]", "path_start_mm", "%+.4f", p_start),
+    NUM("path end, from P [mm]", "path_end_mm", "%+.4f", p_end),
+    NUM("path length [mm]", "path_length_mm", "%.4f", p_len),
+    NUM("contact ratio", "contact_ratio", "%.4f", p_eps),
+    {.label = "meshing beyond pitch point", .key = "beyond_pitch_point", .flag = f_beyond},
+    NUM("lambda, this definition (*)", "beyond_pitch_coefficient", "%.4f", p_lambda),
+    {.label = NULL, .key = "beyond_pitch_coefficient_definition", .jword = j_definition},
+    NUM("lambda, published", "beyond_pitch_coefficient_published", "%.3f", p_lambda_pub),
+    NUM("backlash, circular [um]", "backlash_circ_um", "%.2f", p_jt),
+    NUM("backlash, normal [um]", "backlash_normal_um", "%.2f", p_jn),
+};
 
 static void
 print_table(const table *t)
@@ -198,47 +282,29 @@ print_table(const table *t)
     for (size_t i = 0; i < t->n; i++)
         printf("%*s%*s", COL_W, "pinion", COL_W, "wheel");
     printf("\n");
-    gear_row(t, "teeth z", "%*.0f", g_teeth);
-    gear_row(t, "module m [mm]", "%*.4f", g_module);
-    gear_row(t, "pressure angle alpha [deg]", "%*.4f", g_alpha);
-    gear_row(t, "profile shift x", "%*.4f", g_shift);
-    gear_row(t, "addendum coefficient h_a*", "%*.3f", g_ha);
-    gear_row(t, "clearance coefficient c*", "%*.3f", g_c);
-    gear_row(t, "reference radius [mm]", "%*.4f", g_ref);
-    gear_row(t, "base radius [mm]", "%*.4f", g_base);
-    gear_row(t, "operating pitch radius [mm]", "%*.4f", g_pitch);
-    gear_row(t, "tip radius [mm]", "%*.4f", g_tip);
-    gear_text_row(t, "  tip set by", t_rule);
-    gear_row(t, "root radius [mm]", "%*.4f", g_root);
-    gear_text_row(t, "  root inside base circle", t_rootb);
-    gear_row(t, "form radius (involute start) [mm]", "%*.4f", g_form);
-    gear_row(t, "lowest contact radius [mm]", "%*.4f", g_lowest);
-    gear_row(t, "thickness at reference [mm]", "%*.4f", g_sref);
-    gear_row(t, "tip thickness [mm]", "%*.4f", g_stip);
-    gear_row(t, "tip thickness / module", "%*.3f", g_stip_m);
-    gear_row(t, "tip-to-root clearance [mm]", "%*.4f", g_clear);
-    gear_row(t, "x for no undercut, at least", "%*.4f", g_xmin);
-    gear_text_row(t, "undercut", t_under);
-    gear_text_row(t, "involute interference", t_interf);
+    for (size_t f = 0; f < sizeof gear_fields / sizeof gear_fields[0]; f++) {
+        const gear_field *e = &gear_fields[f];
+        if (!e->label)
+            continue;
+        if (e->fmt)
+            gear_row(t, e->label, e->fmt, e->num);
+        else
+            gear_text_row(t, e->label, e->word, e->flag);
+    }
     printf("\n");
-    pair_row(t, "base pitch p_b [mm]", "%.4f", p_pb);
-    pair_row(t, "working pressure angle [deg]", "%.4f", p_aw);
-    pair_row(t, "centre distance a' [mm]", "%.4f", p_a);
-    pair_row(t, "reference centre distance [mm]", "%.4f", p_a0);
-    pair_row(t, "face width [mm]", "%.2f", p_b);
-    pair_row(t, "line of action N1N2 [mm]", "%.4f", p_loa);
-    pair_row(t, "path start, from P [mm]", "%+.4f", p_start);
-    pair_row(t, "path end, from P [mm]", "%+.4f", p_end);
-    pair_row(t, "path length [mm]", "%.4f", p_len);
-    pair_row(t, "contact ratio", "%.4f", p_eps);
     const char *cells[MAX_CONFIGS];
-    for (size_t i = 0; i < t->n; i++)
-        cells[i] = yes_no(t->sets[i].geom.beyond_pitch_point);
-    pair_text_row(t->n ? "meshing beyond pitch point" : "", cells, t->n);
-    pair_row(t, "lambda, this definition (*)", "%.4f", p_lambda);
-    pair_row(t, "lambda, published", "%.3f", p_lambda_pub);
-    pair_row(t, "backlash, circular [um]", "%.2f", p_jt);
-    pair_row(t, "backlash, normal [um]", "%.2f", p_jn);
+    for (size_t f = 0; f < sizeof pair_fields / sizeof pair_fields[0]; f++) {
+        const pair_field *e = &pair_fields[f];
+        if (!e->label)
+            continue;
+        if (e->fmt) {
+            pair_row(t, e->label, e->fmt, e->num);
+            continue;
+        }
+        for (size_t i = 0; i < t->n; i++)
+            cells[i] = yes_no(e->flag(&t->sets[i]));
+        pair_text_row(e->label, cells, t->n);
+    }
     static const char *const check_label[5] = {
         "a) lambda >= 0", "b) contact ratio >= 1", "c) tip thickness >= 0.25 m",
         "d) no interference", "e) strength",
@@ -273,29 +339,19 @@ print_table(const table *t)
 static void
 gear_json(gr_json *o, const gr_gear_spec *s, const gr_gear_geom *g)
 {
-    gr_json_add_int(o, "teeth", s->teeth);
-    gr_json_add_number(o, "module_mm", gr_m_to_mm(s->module_m));
-    gr_json_add_number(o, "pressure_angle_deg", gr_rad_to_deg(s->pressure_angle_rad));
-    gr_json_add_number(o, "profile_shift_coef", s->profile_shift);
-    gr_json_add_number(o, "addendum_coef", s->addendum_coef);
-    gr_json_add_number(o, "clearance_coef", s->clearance_coef);
-    gr_json_add_number(o, "reference_radius_mm", gr_m_to_mm(g->ref_radius_m));
-    gr_json_add_number(o, "base_radius_mm", gr_m_to_mm(g->base_radius_m));
-    gr_json_add_number(o, "pitch_radius_mm", gr_m_to_mm(g->pitch_radius_m));
-    gr_json_add_number(o, "tip_radius_mm", gr_m_to_mm(g->tip_radius_m));
-    gr_json_add_string(o, "tip_source", gr_tip_rule_name(g->tip_source));
-    gr_json_add_number(o, "root_radius_mm", gr_m_to_mm(g->root_radius_m));
-    gr_json_add_bool(o, "root_below_base", g->root_below_base);
-    gr_json_add_number(o, "form_radius_mm", gr_m_to_mm(g->form_radius_m));
-    gr_json_add_number(o, "lowest_contact_radius_mm", gr_m_to_mm(g->lowest_contact_radius_m));
-    gr_json_add_number(o, "reference_thickness_mm", gr_m_to_mm(g->ref_thickness_m));
-    gr_json_add_number(o, "pitch_thickness_mm", gr_m_to_mm(g->pitch_thickness_m));
-    gr_json_add_number(o, "tip_thickness_mm", gr_m_to_mm(g->tip_thickness_m));
-    gr_json_add_number(o, "tip_thickness_per_module", g->tip_thickness_m / g->module_m);
-    gr_json_add_number(o, "tip_clearance_mm", gr_m_to_mm(g->tip_clearance_m));
-    gr_json_add_number(o, "min_profile_shift_no_undercut", g->min_shift_no_undercut);
-    gr_json_add_bool(o, "undercut", g->undercut);
-    gr_json_add_bool(o, "involute_interference", g->involute_interference);
+    for (size_t f = 0; f < sizeof gear_fields / sizeof gear_fields[0]; f++) {
+        const gear_field *e = &gear_fields[f];
+        if (!e->key)
+            continue;
+        if (e->flag)
+            gr_json_add_bool(o, e->key, e->flag(g));
+        else if (e->jword)
+            gr_json_add_string(o, e->key, e->jword(g));
+        else if (e->integer)
+            gr_json_add_int(o, e->key, (long)e->num(g, s));
+        else
+            gr_json_add_number(o, e->key, e->num(g, s));
+    }
 }
 
 static void
@@ -305,24 +361,15 @@ pair_json(gr_json *o, const gr_gearset *s, const char *path)
     gr_json_add_string(o, "name", s->name);
     gr_json_add_string(o, "config", path);
     gr_json_add_string(o, "tip_rule", gr_tip_rule_name(s->spec.tip_rule));
-    gr_json_add_number(o, "base_pitch_mm", gr_m_to_mm(p->base_pitch_m));
-    gr_json_add_number(o, "base_pitch_mismatch_um", gr_m_to_um(p->base_pitch_mismatch_m));
-    gr_json_add_number(o, "working_pressure_angle_deg",
-                       gr_rad_to_deg(p->working_pressure_angle_rad));
-    gr_json_add_number(o, "center_distance_mm", gr_m_to_mm(p->center_distance_m));
-    gr_json_add_number(o, "reference_center_distance_mm", gr_m_to_mm(p->ref_center_distance_m));
-    gr_json_add_number(o, "face_width_mm", gr_m_to_mm(p->face_width_m));
-    gr_json_add_number(o, "line_of_action_mm", gr_m_to_mm(p->line_of_action_m));
-    gr_json_add_number(o, "path_start_mm", gr_m_to_mm(p->path_start_m));
-    gr_json_add_number(o, "path_end_mm", gr_m_to_mm(p->path_end_m));
-    gr_json_add_number(o, "path_length_mm", gr_m_to_mm(p->path_length_m));
-    gr_json_add_number(o, "contact_ratio", p->contact_ratio);
-    gr_json_add_bool(o, "beyond_pitch_point", p->beyond_pitch_point);
-    gr_json_add_number(o, "beyond_pitch_coefficient", p->beyond_pitch_coefficient);
-    gr_json_add_string(o, "beyond_pitch_coefficient_definition", gr_beyond_pitch_definition);
-    gr_json_add_number(o, "beyond_pitch_coefficient_published", s->beyond_pitch_published);
-    gr_json_add_number(o, "backlash_circ_um", gr_m_to_um(p->backlash_circ_m));
-    gr_json_add_number(o, "backlash_normal_um", gr_m_to_um(p->backlash_normal_m));
+    for (size_t f = 0; f < sizeof pair_fields / sizeof pair_fields[0]; f++) {
+        const pair_field *e = &pair_fields[f];
+        if (e->flag)
+            gr_json_add_bool(o, e->key, e->flag(s));
+        else if (e->jword)
+            gr_json_add_string(o, e->key, e->jword(s));
+        else
+            gr_json_add_number(o, e->key, e->num(s));
+    }
     gr_json *zones = gr_json_add_array(o, "contact_zones");
     for (size_t z = 0; z < p->nzones; z++) {
         gr_json *zo = gr_json_add_object(zones, NULL);
