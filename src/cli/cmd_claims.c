@@ -7,6 +7,7 @@
 #include "cli.h"
 
 #include "gearrig/claims.h"
+#include "gearrig/datadir.h"
 #include "gearrig/error.h"
 #include "gearrig/json.h"
 #include "gearrig/path.h"
@@ -23,10 +24,12 @@ usage(int status)
     if (status != CLI_EXIT_OK)
         return cli_usage_error("claims", "expected at most one CLAIMS file");
     printf("usage: gearrig claims [CLAIMS.ini] [--summary FILE] [--json]\n\n"
-           "Judge each claim of CLAIMS.ini (default configs/claims.ini) on the numbers of a\n"
-           "report's summary.json (default: the one the claims file names; `gearrig report`\n"
-           "makes it), for each source and condition, and compare each verdict with its\n"
-           "expectation. Exit 1 where one differs or its data are missing.\n\n"
+           "Judge each claim of CLAIMS.ini (default configs/claims.ini here, else in the\n"
+           "data dir: `gearrig --help`) on the numbers of a report's summary.json (default:\n"
+           "the one the claims file names, read below the current folder when it would be\n"
+           "in the data dir; `gearrig report` makes it), for each source and condition, and\n"
+           "compare each verdict with its expectation. Exit 1 where one differs or its\n"
+           "data are missing.\n\n"
            "  --summary FILE   the summary.json to judge\n"
            "  --json           {\"claims\": [{id, statement, source, setup, values, verdict,\n"
            "                   expect, note}]} on stdout\n");
@@ -58,8 +61,15 @@ cmd_claims(int argc, char **argv)
     }
     if (argc - optind > 1)
         return usage(CLI_EXIT_USAGE);
+    char found[4096], local[4096];
+    bool in_datadir = false;
     if (argc - optind == 1)
         path = argv[optind];
+    else if (gr_datadir_find(path, found, sizeof found, &in_datadir) != GR_OK)
+        return cli_fail();
+    else /* the default: say which one (datadir.h) */
+        fprintf(stderr, "gearrig claims: claims file %s: '%s'\n",
+                in_datadir ? "of the data dir" : "of the current folder", path = found);
     gr_claims *c = calloc(1, sizeof *c);
     gr_claim_result *r = calloc(GR_MAX_CLAIMS * 32, sizeof *r);
     if (!c || !r) {
@@ -69,6 +79,9 @@ cmd_claims(int argc, char **argv)
         return cli_fail();
     }
     int rc = gr_claims_load(path, c);
+    /* A summary in the data dir is read below the current folder, where reports go. */
+    if (rc == GR_OK && !summary && (rc = gr_datadir_rebase(c->summary, local, sizeof local)) == GR_OK)
+        summary = local;
     char *text = NULL;
     gr_json *doc = NULL;
     if (rc == GR_OK)

@@ -23,6 +23,7 @@
 #include "gearrig/claims.h"
 #include "gearrig/compare.h"
 #include "gearrig/config.h"
+#include "gearrig/datadir.h"
 #include "gearrig/denoise.h"
 #include "gearrig/error.h"
 #include "gearrig/hash.h"
@@ -1307,9 +1308,10 @@ usage(int status)
     if (status != CLI_EXIT_OK)
         return cli_usage_error("report", "expected at most one SESSION file");
     printf("usage: gearrig report [SESSION.ini] [-o DIR] [--json]\n\n"
-           "Simulate every setup of the session (default configs/cl100.ini), analyse its\n"
-           "simulated and its test recording alike, compare them, and write DIR (default\n"
-           "reports/<session name>): index.html with every figure embedded, summary.json,\n"
+           "Simulate every setup of the session (default configs/cl100.ini here, else in\n"
+           "the data dir: `gearrig --help`), analyse its simulated and its test recording\n"
+           "alike, compare them, and write DIR (default reports/<session name>, reports/\n"
+           "made when absent): index.html with every figure embedded, summary.json,\n"
            "spectra-*.csv and the figures as PNG and SVG. The session's claims are checked\n"
            "and listed at the end. DIR is replaced only when the new report is complete,\n"
            "and only when it is absent or a previous report (its summary.json written by\n"
@@ -1344,8 +1346,15 @@ cmd_report(int argc, char **argv)
     }
     if (argc - optind > 1)
         return usage(CLI_EXIT_USAGE);
+    char found[4096];
+    bool in_datadir = false;
     if (argc - optind == 1)
         path = argv[optind];
+    else if (gr_datadir_find(path, found, sizeof found, &in_datadir) != GR_OK)
+        return cli_fail();
+    else /* the default: say which one (datadir.h) */
+        fprintf(stderr, "gearrig report: session %s: '%s'\n",
+                in_datadir ? "of the data dir" : "of the current folder", path = found);
     session *ss = calloc(1, sizeof *ss);
     if (!ss) {
         gr_error(GR_ENOMEM, "out of memory: '%s'", "report");
@@ -1379,6 +1388,10 @@ cmd_report(int argc, char **argv)
     }
     if (rc == GR_OK)
         rc = check_dest(ss, path, dest);
+    /* The default destination's folder, reports/, is made where there is none. */
+    if (rc == GR_OK && !out && mkdir("reports", 0777) != 0 && errno != EEXIST)
+        rc = gr_error(GR_EIO, "cannot create the reports folder (%s): '%s'", strerror(errno),
+                      "reports");
     if (rc == GR_OK) {
         snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", dest);
         if (!mkdtemp(tmp)) /* named as the user gave it: the random name says nothing */

@@ -6,6 +6,7 @@
  */
 #include "cli.h"
 
+#include "gearrig/datadir.h"
 #include "gearrig/error.h"
 #include "gearrig/numeric.h"
 #include "gearrig/outfile.h"
@@ -82,7 +83,11 @@ usage(int status)
            "with accelerometer recordings. Commands:\n\n");
     for (size_t i = 0; i < sizeof subcommands / sizeof subcommands[0]; i++)
         printf("  %-12s %s\n", subcommands[i].name, subcommands[i].summary);
-    printf("\n'gearrig COMMAND --help' describes a command. Errors exit 1, usage errors 2.\n");
+    printf("\n'gearrig COMMAND --help' describes a command. Errors exit 1, usage errors 2.\n"
+           "Without a file, report and claims read configs/cl100.ini and configs/claims.ini\n"
+           "of the current folder, else of the data dir, and say which on stderr.\n"
+           "Data dir: %s (GEARRIG_DATADIR overrides it).\n",
+           gr_datadir());
     return CLI_EXIT_OK;
 }
 
