@@ -16,14 +16,28 @@ cc=${1:-cc}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/gearrig-deps.XXXXXX") || exit 1
 trap 'rm -rf "$tmp"' EXIT
 
-# The roles probed: build and test; GR_DEPS_ROLES adds others (fuzz: `make deps`, `make fuzz`),
-# so that a machine without the fuzzing tools still builds and tests.
+# The roles probed: build and test; GR_DEPS_ROLES names others (install: `make install`,
+# `make check`; format: `make format`; fuzz: `make deps`, `make fuzz`), so that a machine
+# without the fuzzing or formatting tools still builds and tests.
 roles=${GR_DEPS_ROLES:-build test}
 entries() {
     grep -v '^[[:space:]]*#' "$list" | grep -v '^[[:space:]]*$' |
         awk -v roles="$roles" 'BEGIN { n = split(roles, r, " ")
                                        for (i = 1; i <= n; i++) ok[r[i]] = 1 }
                                ok[$2]'
+}
+
+# flags LIBS: the compile and link flags of a libs column on stdout: pkg-config's for
+# pc:MODULE (fails when its .pc is missing, which comes with the -dev package), the column
+# itself otherwise, nothing for "-". Without pkg-config only the header is probed, so that
+# the one missing package named is pkg-config (its own entry), not every library.
+flags() {
+    case "$1" in
+    -) ;;
+    pc:*) command -v pkg-config >/dev/null 2>&1 || return 0
+          pkg-config --cflags --libs "${1#pc:}" 2>/dev/null ;;
+    *) printf '%s\n' "$1" ;;
+    esac
 }
 
 # probe_one PROBE LIBS: succeed when the header compiles and links, or the file exists.
@@ -33,7 +47,7 @@ probe_one() {
         hdr=$(printf '%s' "$1" | tr -d '<>')
         # cmocka.h needs these three before it; they are harmless for the others.
         printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <%s>\nint main(void) { return 0; }\n' "$hdr" >"$tmp/p.c"
-        libs=$2; [ "$libs" = "-" ] && libs=
+        libs=$(flags "$2") || return 1
         # shellcheck disable=SC2086
         $cc "$tmp/p.c" -o "$tmp/p" $libs -lm >/dev/null 2>&1 ;;
     /*)
@@ -49,7 +63,8 @@ all_ok() {
     while read -r pkg role probe libs; do
         case "$probe" in
         \<*) printf '#include %s\n' "$probe" >>"$tmp/all.c"
-             [ "$libs" != "-" ] && alllibs="$alllibs $libs" ;;
+             f=$(flags "$libs") || return 1
+             alllibs="$alllibs $f" ;;
         /*)  probe_one "$probe" - || return 1 ;;
         esac
     done <<LIST
