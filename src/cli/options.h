@@ -11,7 +11,7 @@
  * Numbers are parsed strictly and overflow-safely: decimal digits, sign, point and exponent
  * only (no hex, "inf", "nan" or blanks, as in configs), refused when out of double range,
  * and then checked against the entry's range before any conversion, so that
- * `--orders 4294967297` is "--orders must be a whole number from 1 to 20", never 1 order
+ * `--orders 4294967297` is "--orders must be a whole number from 1 to 16", never 1 order
  * through a cast. An integer may be written as any whole decimal number (1e3 is 1000).
  *
  * To add an option: one entry in the command's table (and its field); the help line comes
