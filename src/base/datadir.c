@@ -42,8 +42,9 @@ gr_datadir_find(const char *rel, char *out, size_t n, bool *in_datadir)
     int len = here ? snprintf(out, n, "%s", rel) : snprintf(out, n, "%s/%s", gr_datadir(), rel);
     if (in_datadir)
         *in_datadir = !here;
-    return len >= 0 && (size_t)len < n ? GR_OK
-           : gr_error(GR_EINVAL, "the default file's path is too long: '%s'", rel);
+    return len >= 0 && (size_t)len < n
+               ? GR_OK
+               : gr_error(GR_EINVAL, "the default file's path is too long: '%s'", rel);
 }
 
 int

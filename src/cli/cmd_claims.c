@@ -83,7 +83,8 @@ cmd_claims(int argc, char **argv)
     }
     int rc = gr_claims_load(path, c);
     /* A summary in the data dir is read below the current folder, where reports go. */
-    if (rc == GR_OK && !summary && (rc = gr_datadir_rebase(c->summary, local, sizeof local)) == GR_OK)
+    if (rc == GR_OK && !summary
+        && (rc = gr_datadir_rebase(c->summary, local, sizeof local)) == GR_OK)
         summary = local;
     char *text = NULL;
     gr_json *doc = NULL;
