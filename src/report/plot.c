@@ -1,13 +1,15 @@
 /* src/report/plot.c: line plots and bar charts with PLplot (the one file that includes it).
  *
  * Each figure is drawn once per device (pngcairo, svgcairo) in a stream of its own, opened
- * and closed here, to a temporary file that is renamed into place. The colour map is set
+ * and closed here, into memory, then written through gr_outfile (base/outfile.c) as every
+ * output is: an exclusive temporary file renamed into place, write errors checked. The colour map is set
  * for print: 0 white (background), 1 near-black (axes, text), then a palette that stays
  * distinct for colour-blind readers (Okabe & Ito 2008).
  */
 #include "gearrig/plot.h"
 
 #include "gearrig/error.h"
+#include "gearrig/outfile.h"
 
 #include <plplot/plplot.h>
 
@@ -16,7 +18,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* white, black, then Okabe-Ito: blue, vermillion, bluish green, orange, reddish purple,
  * sky blue, yellow, grey. */
@@ -198,31 +199,49 @@ draw_bars(const figure *f)
     legend(f->ngroup, f->group_labels, true);
 }
 
-/* Draw f to path on device dev, via a temporary file renamed into place. */
+/* Whether a rendered figure is whole: a PNG ends with its IEND chunk (length 0, type, CRC:
+ * 12 bytes), an SVG with its closing tag. PLplot ignores the status cairo gives when its
+ * output stream fails, so this is the only sign of a figure cut short. */
+static bool
+figure_complete(const char *dev, const char *buf, size_t len)
+{
+    static const char iend[12] = "\0\0\0\0IEND\xae\x42\x60\x82";
+    if (strcmp(dev, "pngcairo") == 0)
+        return len >= 8 + 12 && memcmp(buf, "\x89PNG\r\n\x1a\n", 8) == 0
+               && memcmp(buf + len - 12, iend, 12) == 0;
+    while (len > 0 && (buf[len - 1] == '\n' || buf[len - 1] == ' '))
+        len--;
+    return len >= 6 && memcmp(buf + len - 6, "</svg>", 6) == 0;
+}
+
+/* Draw f to path on device dev. PLplot writes to a FILE* of ours (plsfile) and closes it
+ * itself when the stream ends (plCloseFile), so it gets a memory stream; the bytes then go
+ * out through gr_outfile like every other output: a temporary file made exclusively with a
+ * random name (never a name a link could wait at), the guard on the run's inputs, every
+ * write error checked, and a rename into place only when all of them succeeded. */
 static int
 render(const figure *f, const char *dev, const char *path, bool bars)
 {
     if (!path)
         return GR_OK;
-    size_t n = strlen(path);
-    char *tmp = malloc(n + 16);
-    if (!tmp)
-        return gr_error(GR_ENOMEM, "out of memory: '%s'", path);
-    snprintf(tmp, n + 16, "%s.tmp.%ld", path, (long)getpid());
-    /* Check that the folder takes a file before PLplot tries (it only warns). */
-    FILE *probe = fopen(tmp, "wb");
-    if (!probe) {
-        int e = errno;
-        free(tmp);
-        return gr_error(GR_EIO, "cannot write figure (%s): '%s'", strerror(e), path);
+    /* Open the output first: a folder that takes no file, or an input of the run, is
+     * refused before anything is drawn. */
+    gr_outfile *o = gr_outfile_open(path);
+    if (!o)
+        return GR_EIO;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&buf, &len);
+    if (!mem) {
+        gr_outfile_abort(o);
+        return gr_error(GR_ENOMEM, "out of memory for a figure: '%s'", path);
     }
-    fclose(probe);
     PLINT cur = 0, strm = 0;
     plgstrm(&cur);
     plmkstrm(&strm);
     plsstrm(strm);
     plsdev(dev);
-    plsfnam(tmp);
+    plsfile(mem);
     char geom[32];
     snprintf(geom, sizeof geom, "%dx%d", f->cfg->width_px > 0 ? f->cfg->width_px : 960,
              f->cfg->height_px > 0 ? f->cfg->height_px : 480);
@@ -235,14 +254,23 @@ render(const figure *f, const char *dev, const char *path, bool bars)
         draw_bars(f);
     else
         draw_lines(f);
-    plend1();
+    plend1(); /* finishes the figure and fcloses mem: buf and len are final */
     plsstrm(cur);
     int rc = GR_OK;
-    if (rename(tmp, path) != 0) {
-        rc = gr_error(GR_EIO, "cannot rename figure into place (%s): '%s'", strerror(errno), path);
-        unlink(tmp);
+    if (!buf || !figure_complete(dev, buf, len)) {
+        gr_outfile_abort(o);
+        rc = gr_error(GR_EIO, "the plotting library did not finish the figure: '%s'", path);
+    } else {
+        FILE *out = gr_outfile_stream(o);
+        if (fwrite(buf, 1, len, out) != len) {
+            int e = errno;
+            gr_outfile_abort(o);
+            rc = gr_error(GR_EIO, "cannot write figure (%s): '%s'", strerror(e), path);
+        } else {
+            rc = gr_outfile_commit(o); /* GR_EIO naming path when the flush or close fails */
+        }
     }
-    free(tmp);
+    free(buf);
     return rc;
 }
 
