@@ -49,6 +49,18 @@ hr_spawn(const hr_opts *o, const char **argv, const char *out_path, const char *
         dup2(fe, 2);
         if (o && o->env_name)
             setenv(o->env_name, o->env_value, 1);
+        /* The signals the tests send act as they would at a terminal, whatever this test was
+         * started with: a background `make check &` inherits SIGINT ignored, and the program
+         * (rightly) keeps an ignored signal ignored, so SIGINT did nothing and "the sweep
+         * finished before it was interrupted" (issue 18, item 13). */
+        const int sent[] = {SIGINT, SIGTERM, SIGHUP};
+        sigset_t set;
+        sigemptyset(&set);
+        for (size_t i = 0; i < sizeof sent / sizeof sent[0]; i++) {
+            signal(sent[i], SIG_DFL);
+            sigaddset(&set, sent[i]);
+        }
+        sigprocmask(SIG_UNBLOCK, &set, NULL);
         if (o && o->fsize_bytes > 0) {
             /* Ignored SIGXFSZ stays ignored across exec: a write past the limit then fails
              * with EFBIG instead of killing the program. */

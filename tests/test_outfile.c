@@ -107,8 +107,15 @@ signal_while_writing(const char *dir, int sig, bool ignore)
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
-        if (ignore)
-            signal(sig, SIG_IGN);
+        /* The disposition and mask are set here, not inherited: `make check &` from a
+         * script starts the tests with SIGINT ignored (POSIX shells do that for background
+         * jobs), and then the handler rightly leaves SIGINT alone. That, not the machine's
+         * load, failed this test when two suites ran at once (issue 18, item 13). */
+        signal(sig, ignore ? SIG_IGN : SIG_DFL);
+        sigset_t set;
+        sigemptyset(&set);
+        sigaddset(&set, sig);
+        sigprocmask(SIG_UNBLOCK, &set, NULL);
         gr_outfile_clean_on_signals();
         gr_outfile *done = gr_outfile_open(tu_path(dir, "done.csv"));
         gr_outfile *old = gr_outfile_open(tu_path(dir, "old.csv"));
