@@ -16,6 +16,7 @@
 #include "testutil.h"
 
 #include "gearrig/error.h"
+#include "gearrig/hash.h"
 #include "gearrig/sweep.h"
 #include "gearrig/units.h"
 
@@ -375,6 +376,50 @@ count_lines(const char *text)
     return n;
 }
 
+/* Lines of text that start with prefix. */
+static size_t
+count_prefixed_lines(const char *text, const char *prefix)
+{
+    size_t n = 0;
+    for (const char *c = text; c && *c; c = strchr(c, '\n'), c = c ? c + 1 : NULL)
+        n += strncmp(c, prefix, strlen(prefix)) == 0;
+    return n;
+}
+
+/* Every record of the journal names its kind, direction and index; none may appear twice
+ * (a resumed point journalled again would mean it was computed again). */
+static void
+assert_each_record_once(const char *text)
+{
+    char seen[64][32];
+    size_t nseen = 0;
+    for (const char *c = strchr(text, '\n') + 1; *c; c = strchr(c, '\n') + 1) {
+        char key[32];
+        int d;
+        long i;
+        char kind[8];
+        assert_int_equal(sscanf(c, "%7s %d %ld", kind, &d, &i), 3);
+        snprintf(key, sizeof key, "%s %d %ld", kind, d, i);
+        for (size_t k = 0; k < nseen; k++)
+            if (strcmp(seen[k], key) == 0)
+                fail_msg("journal record journalled twice: %s", key);
+        assert_true(nseen < 64);
+        snprintf(seen[nseen++], sizeof seen[0], "%s", key);
+    }
+}
+
+/* Rewrite the hash at the end of a journal line (as a forger would) for the body before it. */
+static void
+reseal(char *line_start)
+{
+    char *hash = strstr(line_start, " #");
+    assert_non_null(hash);
+    uint64_t h = gr_fnv1a(GR_FNV_OFFSET, line_start, (size_t)(hash - line_start));
+    char hex[17];
+    snprintf(hex, sizeof hex, "%016llx", (unsigned long long)h);
+    memcpy(hash + 2, hex, 16);
+}
+
 static void
 test_a_journal_resumes_an_interrupted_sweep_to_the_same_bytes(void **state)
 {
@@ -393,24 +438,31 @@ test_a_journal_resumes_an_interrupted_sweep_to_the_same_bytes(void **state)
     const char *jpath = tu_path(dir, "sweep.journal");
     char *csv[3];
     for (int run = 0; run < 3; run++) {
+        size_t want_whole = run == 0 ? 0 : 12, want_parts = 0;
         if (run == 1) {
-            /* The interruption: keep the settings line and 5 points, and half of a 6th. */
+            /* The interruption: keep the settings line and 5 records, and half of a 6th. */
             char *text = tu_read(jpath);
             assert_non_null(text);
-            assert_int_equal(count_lines(text), 13);
+            /* the settings, then a chain part and the whole point for each of the 12 */
+            assert_int_equal(count_lines(text), 25);
             char *c = text;
             for (int l = 0; l < 6; l++)
                 c = strchr(c, '\n') + 1;
             size_t half = (size_t)(strchr(c, '\n') - c) / 2;
             c[half] = '\0';
             tu_write(jpath, text);
+            /* what the 5 whole records give back: points, and chain parts of other points */
+            c[0] = '\0';
+            want_whole = count_prefixed_lines(text, "point ");
+            want_parts = count_prefixed_lines(text, "chain ") - want_whole;
             free(text);
         }
         gr_sweep_cfg cfg = base;
         gr_sweep_journal *jr = gr_sweep_journal_open(jpath, &sys, &cfg);
         if (!jr)
             fail_msg("%s", gr_errmsg());
-        assert_int_equal(gr_sweep_journal_resumed(jr), run == 0 ? 0 : run == 1 ? 5 : 12);
+        assert_int_equal(gr_sweep_journal_resumed(jr), want_whole);
+        assert_int_equal(gr_sweep_journal_resumed_parts(jr), want_parts);
         gr_sweep s;
         assert_int_equal(gr_sweep_run(&sys, &m, &cfg, &s), GR_OK);
         assert_int_equal(gr_sweep_journal_close(jr), GR_OK);
@@ -418,9 +470,11 @@ test_a_journal_resumes_an_interrupted_sweep_to_the_same_bytes(void **state)
         assert_int_equal(gr_sweep_write_csv(&s, out), GR_OK);
         csv[run] = tu_read(out);
         gr_sweep_free(&s);
-        /* the journal holds the settings and every point once, whole lines only */
+        /* the journal holds the settings and each record once, whole lines only */
         char *text = tu_read(jpath);
-        assert_int_equal(count_lines(text), 13);
+        assert_int_equal(count_lines(text), 25);
+        assert_int_equal(count_prefixed_lines(text, "point "), 12);
+        assert_each_record_once(text);
         assert_true(text[strlen(text) - 1] == '\n');
         free(text);
     }
@@ -442,14 +496,170 @@ test_a_journal_resumes_an_interrupted_sweep_to_the_same_bytes(void **state)
     assert_null(gr_sweep_journal_open(jpath, &sys, &tagged));
     tu_assert_contains(gr_errmsg(), "sweep.journal:1: journal written by a sweep with other");
     tu_assert_contains(gr_errmsg(), "first difference at model");
+    /* Found by QA (issue 18, item 5): a digit changed in a record still parsed and changed a
+     * result silently. Each line carries its checksum: the changed line is refused by
+     * number. */
     char *text = tu_read(jpath);
     char *third = strchr(strchr(text, '\n') + 1, '\n') + 1;
-    third[6] = 'x'; /* "point " then a direction that is not a number */
+    char *digit = third + strcspn(third, "0123456789");
+    digit = strchr(digit + 1, ' ') + 1; /* the index: 0..5, a digit that stays a number */
+    *digit = *digit == '1' ? '2' : '1';
     tu_write(jpath, text);
-    free(text);
     gr_sweep_cfg same = base;
     assert_null(gr_sweep_journal_open(jpath, &sys, &same));
+    tu_assert_contains(gr_errmsg(), "sweep.journal:3: journal line fails its checksum");
+    /* a line with a good checksum that does not parse is still refused as malformed */
+    third[6] = 'x';
+    reseal(third);
+    tu_write(jpath, text);
+    assert_null(gr_sweep_journal_open(jpath, &sys, &same));
     tu_assert_contains(gr_errmsg(), "sweep.journal:3: malformed journal line");
+    free(text);
+    tu_rmdir(dir);
+}
+
+/* Found by QA (issue 18, item 5): a header cut before its newline (killed at the first
+ * write) left a journal that every resume refused. A file holding only the start of the
+ * header is started afresh; a one-line file that is not a journal is refused, untouched. */
+static void
+test_a_journal_cut_inside_its_header_starts_afresh(void **state)
+{
+    (void)state;
+    gr_system sys = logistic_system();
+    logistic m = {.r = 1.0};
+    gr_sweep_cfg base = logistic_cfg();
+    base.mpi_off = true;
+    char *dir = tu_tempdir();
+    const char *jpath = tu_path(dir, "j");
+    gr_sweep_cfg cfg = base;
+    gr_sweep_journal *jr = gr_sweep_journal_open(jpath, &sys, &cfg);
+    assert_non_null(jr);
+    assert_int_equal(gr_sweep_journal_close(jr), GR_OK);
+    char *text = tu_read(jpath);
+    text[strlen(text) / 2] = '\0';
+    tu_write(jpath, text);
+    free(text);
+    cfg = base;
+    jr = gr_sweep_journal_open(jpath, &sys, &cfg);
+    if (!jr)
+        fail_msg("%s", gr_errmsg());
+    gr_sweep s;
+    assert_int_equal(gr_sweep_run(&sys, &m, &cfg, &s), GR_OK);
+    assert_int_equal(gr_sweep_journal_close(jr), GR_OK);
+    gr_sweep_free(&s);
+    text = tu_read(jpath);
+    assert_int_equal(count_lines(text), 7);
+    tu_assert_contains(text, "gearrig-sweep-journal 2 ");
+    free(text);
+    tu_write(jpath, "my notes, no newline");
+    cfg = base;
+    assert_null(gr_sweep_journal_open(jpath, &sys, &cfg));
+    tu_assert_contains(gr_errmsg(), "j:1: not a sweep journal");
+    text = tu_read(jpath);
+    assert_string_equal(text, "my notes, no newline");
+    free(text);
+    tu_rmdir(dir);
+}
+
+/* Found by QA (issue 18, item 5): two sweeps on one journal interleaved their lines. The
+ * journal is locked for the run: a second open is refused while the first holds it, and
+ * taken once it is closed. */
+static void
+test_a_journal_in_use_is_refused(void **state)
+{
+    (void)state;
+    gr_system sys = logistic_system();
+    char *dir = tu_tempdir();
+    const char *jpath = tu_path(dir, "j");
+    gr_sweep_cfg a = logistic_cfg(), b = logistic_cfg();
+    gr_sweep_journal *first = gr_sweep_journal_open(jpath, &sys, &a);
+    assert_non_null(first);
+    /* another process, as a second `gearrig sweep` would be */
+    fflush(NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        gr_sweep_journal *second = gr_sweep_journal_open(jpath, &sys, &b);
+        _exit(second ? 1 : strstr(gr_errmsg(), "in use by another sweep") ? 0 : 2);
+    }
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), 0);
+    /* and in this process too (an open file description lock) */
+    assert_null(gr_sweep_journal_open(jpath, &sys, &b));
+    tu_assert_contains(gr_errmsg(), "the journal is in use by another sweep");
+    assert_int_equal(gr_sweep_journal_close(first), GR_OK);
+    b = logistic_cfg();
+    gr_sweep_journal *again = gr_sweep_journal_open(jpath, &sys, &b);
+    assert_non_null(again);
+    assert_int_equal(gr_sweep_journal_close(again), GR_OK);
+    tu_rmdir(dir);
+}
+
+/* What the journal held when the chains moved on: set_param is called by a chain for the
+ * next point only after it has passed the one before, so by then that point's record must be
+ * in the file (issue 18, item 4: with the exponent tasks run after the chains, nothing was
+ * journalled for most of the run). */
+typedef struct {
+    const char *jpath;
+    double r_prev_up;   /* the parameter of the point before, going up */
+    int checked, missing;
+} journal_probe;
+
+static journal_probe probe;
+
+static int
+probing_set(void *user, double value)
+{
+    long i = lround((value - 2.75) / 0.15);
+    if (probe.jpath && i != 0 && i != 3) { /* the first point of each block has no neighbour */
+        char *text = tu_read(probe.jpath);
+        char want[32];
+        snprintf(want, sizeof want, "\nchain 1 %ld ", i - 1);
+        char want2[32];
+        snprintf(want2, sizeof want2, "\npoint 1 %ld ", i - 1);
+#pragma omp critical(probe)
+        {
+            probe.checked++;
+            if (!text || (!strstr(text, want) && !strstr(text, want2)))
+                probe.missing++;
+        }
+        free(text);
+    }
+    return logistic_set(user, value);
+}
+
+static void
+test_each_point_is_journalled_once_its_chain_has_passed_it(void **state)
+{
+    (void)state;
+    gr_system sys = logistic_system();
+    sys.set_param = probing_set;
+    logistic m = {.r = 1.0};
+    gr_sweep_cfg cfg = logistic_cfg();
+    cfg.chains = 2; /* blocks 0-2 and 3-5, on two threads: the exponent tasks wait */
+    cfg.lyapunov = true;
+    cfg.poincare.transient_periods = 100;
+    cfg.poincare.sample_periods = 32;
+    cfg.threads = 2;
+    cfg.mpi_off = true;
+    char *dir = tu_tempdir();
+    char *jpath = strdup(tu_path(dir, "j"));
+    gr_sweep_journal *jr = gr_sweep_journal_open(jpath, &sys, &cfg);
+    assert_non_null(jr);
+    probe = (journal_probe){.jpath = jpath};
+    gr_sweep s;
+    assert_int_equal(gr_sweep_run(&sys, &m, &cfg, &s), GR_OK);
+    probe.jpath = NULL;
+    assert_int_equal(gr_sweep_journal_close(jr), GR_OK);
+    assert_int_equal(s.failed, 0);
+    gr_sweep_free(&s);
+    assert_true(probe.checked >= 5);
+    if (probe.missing)
+        fail_msg("%d of %d points were not in the journal when their chain moved on",
+                 probe.missing, probe.checked);
+    free(jpath);
     tu_rmdir(dir);
 }
 
@@ -643,6 +853,9 @@ main(int argc, char **argv)
         cmocka_unit_test(test_sweep_output_is_identical_with_one_and_two_threads),
         cmocka_unit_test(test_a_resumed_sweep_equals_an_uninterrupted_one),
         cmocka_unit_test(test_a_journal_resumes_an_interrupted_sweep_to_the_same_bytes),
+        cmocka_unit_test(test_a_journal_cut_inside_its_header_starts_afresh),
+        cmocka_unit_test(test_a_journal_in_use_is_refused),
+        cmocka_unit_test(test_each_point_is_journalled_once_its_chain_has_passed_it),
         cmocka_unit_test(test_mpi_ranks_compute_what_one_process_computes),
         cmocka_unit_test(
             test_duffing_sweeps_up_and_down_show_hysteresis_on_the_harmonic_balance_branches),

@@ -48,6 +48,11 @@ void gr_outfile_abort(gr_outfile *o);
  * that does not name an existing file is ignored. */
 void gr_outfile_protect(const char *path);
 
+/* path is written by this run in place, not through gr_outfile_open (a sweep's journal):
+ * with the guard on, GR_EIO when it is an input of the run and GR_EINVAL when another output
+ * of the run already goes there; recorded, so that no later output lands on it either. */
+int gr_outfile_claim(const char *path);
+
 /* From now on, refuse to write over the files given to gr_outfile_protect (see above). */
 void gr_outfile_guard_inputs(void);
 

@@ -100,6 +100,18 @@ typedef struct {
      * bit. NULL: compute everything. */
     bool (*resume)(const gr_system *sys, gr_sweep_point *pt, void *ctx);
     void *resume_ctx;
+    /* The chain's part of a point, for a journal that keeps work as soon as it is final.
+     * on_chain (with on_point_ctx) is called, serialised, when a chain has passed a point
+     * whose remaining work runs as a task of its own (its exponent; with GR_CONTINUE_TRANSIENT
+     * its sampling too, and again once sampled): period, y_end and, when computed, samples
+     * and outputs are final; cls and lyap are not yet. Not called for a point finished on the
+     * chain (no exponent, continued from the samples): on_point comes at once then.
+     * resume_chain (with resume_ctx) is asked when resume returned false; return true after
+     * filling in period, y_end and, if the chain had computed them, samples and outputs
+     * (samples.count 0 otherwise): the chain continues from y_end and the rest of the point
+     * is computed. NULL: none. */
+    void (*on_chain)(const gr_system *sys, const gr_sweep_point *pt, void *ctx);
+    bool (*resume_chain)(const gr_system *sys, gr_sweep_point *pt, void *ctx);
 } gr_sweep_cfg;
 
 typedef struct {
@@ -143,21 +155,31 @@ int gr_sweep_write_csv(const gr_sweep *s, const char *path);
  * the system's state_names) and the derived outputs (output_names). */
 int gr_sweep_write_points_csv(const gr_sweep *s, const char *path);
 
-/* A journal: finished points appended to a text file as they come (one line each, every
- * double to 17 digits, flushed at once), and read back on the next run so that an
- * interrupted sweep resumes where it stopped, with output identical to an uninterrupted
- * run. gr_sweep_journal_open() reads the points already in path (creating it if absent),
- * checks its first line against the settings that decide the numbers (GR_EFORMAT naming
- * path:1 when they differ, path:N for a malformed line; a last line cut short by the
- * interruption is dropped), and sets cfg->on_point and cfg->resume to it. Call
- * gr_sweep_run(), then gr_sweep_journal_close() (GR_EIO if a write failed). It is appended
- * in place, not through gr_outfile: it must survive the interruption it is for. With MPI,
- * each rank journals (and resumes) the points it computes: give each rank its own path. */
+/* A journal: finished work appended to a text file as it comes, and read back on the next
+ * run so that an interrupted sweep resumes where it stopped, with output identical to an
+ * uninterrupted run. Each line is a record with its own checksum: a point's chain part as
+ * soon as its chain has passed it (on_chain), the whole point when it is finished
+ * (on_point). gr_sweep_journal_open() locks path for the run (a second sweep on it is
+ * refused), reads the records already there (creating it if absent), checks its first line
+ * against the settings that decide the numbers (GR_EFORMAT naming path:1 when they differ,
+ * path:N for a malformed line or one whose checksum fails; a last line cut short by the
+ * interruption is dropped, and a file holding only the start of the header is started
+ * afresh), and sets cfg's hooks to it. With the output guard on it is an output of the run
+ * (gr_outfile_claim). Call gr_sweep_run(), then gr_sweep_journal_close(). A line the disk
+ * refuses is never left half written: it is cut back and kept in memory, written before the
+ * next line, and by gr_sweep_journal_flush() (GR_EIO with errno set to the cause while lines
+ * are still pending; retry when the disk has room). gr_sweep_journal_close() tries once
+ * more and returns GR_EIO if lines were lost. It is appended in place, not through
+ * gr_outfile: it must survive the interruption it is for. With MPI, each rank journals (and
+ * resumes) the points it computes: give each rank its own path. */
 typedef struct gr_sweep_journal gr_sweep_journal;
 
 gr_sweep_journal *gr_sweep_journal_open(const char *path, const gr_system *sys,
                                         gr_sweep_cfg *cfg);
-size_t gr_sweep_journal_resumed(const gr_sweep_journal *jr); /* points read back */
-int gr_sweep_journal_close(gr_sweep_journal *jr);            /* NULL is a no-op */
+size_t gr_sweep_journal_resumed(const gr_sweep_journal *jr);       /* whole points read back */
+size_t gr_sweep_journal_resumed_parts(const gr_sweep_journal *jr); /* chain parts only */
+size_t gr_sweep_journal_pending(const gr_sweep_journal *jr);       /* lines not yet written */
+int gr_sweep_journal_flush(gr_sweep_journal *jr);
+int gr_sweep_journal_close(gr_sweep_journal *jr); /* NULL is a no-op */
 
 #endif

@@ -167,6 +167,15 @@ claim_destination(const char *path)
     return rc;
 }
 
+int
+gr_outfile_claim(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISREG(st.st_mode) && is_protected(&st))
+        return gr_error(GR_EIO, "refusing to write over an input of this run: '%s'", path);
+    return claim_destination(path);
+}
+
 void
 gr_outfile_remove_pending(void)
 {
@@ -336,6 +345,8 @@ gr_outfile_commit(gr_outfile *o)
     free(o->path);
     free(o->tmp);
     free(o);
+    if (bad)
+        errno = err; /* the cause, for a caller that waits out a full disk */
     return rc;
 }
 

@@ -11,12 +11,19 @@
 #include "gearrig/sweep.h"
 
 #include "gearrig/error.h"
+#include "gearrig/hash.h"
 #include "gearrig/outfile.h"
 
+#include <errno.h>
+#include <fcntl.h>
+#include <inttypes.h>
 #include <math.h>
+#include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
@@ -143,6 +150,31 @@ resumed(job *j, gr_sweep_point *pt)
     return have;
 }
 
+/* The chain has passed pt and what is left of it (its sampling, its exponent) runs as a task
+ * that may start much later: hand the chain's part to on_chain, so that a journal keeps it
+ * at once (issue 18: OpenMP ran the exponent tasks after the chains, and a point journalled
+ * only when whole was journalled near the end of the run). */
+static void
+chain_passed(job *j, const gr_sweep_point *pt)
+{
+    if (j->cfg->on_chain) {
+#pragma omp critical(gr_sweep_on_point)
+        j->cfg->on_chain(j->sys, pt, j->cfg->on_point_ctx);
+    }
+}
+
+/* The chain's part of a point done in an earlier run (resume_chain); true when filled in. */
+static bool
+resumed_chain(job *j, gr_sweep_point *pt)
+{
+    bool have = false;
+    if (j->cfg->resume_chain) {
+#pragma omp critical(gr_sweep_resume)
+        have = j->cfg->resume_chain(j->sys, pt, j->cfg->resume_ctx);
+    }
+    return have;
+}
+
 /* The system's derived outputs at each sample, for the parameter set in u. */
 static int
 derive(const gr_system *sys, const void *u, gr_sweep_point *pt)
@@ -179,6 +211,7 @@ sample_point(job *j, gr_sweep_point *pt)
         fail_point(pt, rc);
         finish_point(j, pt);
     } else if (j->cfg->lyapunov) {
+        chain_passed(j, pt); /* now with its samples */
 #pragma omp task default(none) firstprivate(j, pt)
         run_lyapunov(j, pt);
     } else {
@@ -212,6 +245,21 @@ run_chain(job *j, size_t first, size_t count)
             tick(j);
             continue;
         }
+        if (resumed_chain(j, pt)) {
+            /* the chain goes on at once; the point's own remaining work is a task as usual */
+            pt->status = GR_OK;
+            memcpy(y, pt->y_end, n * sizeof *y);
+            if (split && pt->samples.count == 0) {
+#pragma omp task default(none) firstprivate(j, pt)
+                sample_point(j, pt);
+            } else if (j->cfg->lyapunov) {
+#pragma omp task default(none) firstprivate(j, pt)
+                run_lyapunov(j, pt);
+            } else {
+                finish_point(j, pt);
+            }
+            continue;
+        }
         void *u = user_for(j, pt->param);
         gr_flow *f = NULL;
         int rc = u ? GR_OK : GR_EINVAL;
@@ -242,6 +290,8 @@ run_chain(job *j, size_t first, size_t count)
             continue;
         }
         memcpy(y, pt->y_end, n * sizeof *y);
+        if (split || j->cfg->lyapunov)
+            chain_passed(j, pt);
         if (split) {
 #pragma omp task default(none) firstprivate(j, pt)
             sample_point(j, pt);
@@ -711,26 +761,107 @@ gr_sweep_write_points_csv(const gr_sweep *s, const char *path)
     return finish(o, path);
 }
 
-/* ---- the journal: finished points as they come, and resuming from them ----
+/* ---- the journal: finished work as it comes, and resuming from it ----
  *
- * One text line per finished point, every double as %.17g (strtod reads it back exactly),
- * flushed at once, so an interrupted sweep loses at most the point being written; a last
- * line cut short is ignored on reading. The first line records the settings that decide
- * the numbers; a journal written with other settings is refused. The journal is appended
- * to in place, not through gr_outfile: it is a log that must survive an interruption, not
- * an output that appears whole. */
+ * One text line per record, every double as %.17g (strtod reads it back exactly), each line
+ * ending in " #" and the FNV-1a hash (16 hex digits) of what precedes it, so that a line
+ * changed or damaged in a way that still parses is refused, naming it. The first line records
+ * the settings that decide the numbers; a journal written with other settings is refused.
+ * Records: `chain` (the part of a point its chain computed: period, y_end and, when the chain
+ * sampled it, the samples), written as soon as the chain has passed the point, and `point`
+ * (the whole point, classified, exponent included). A point resumes whole from its `point`
+ * line; from a `chain` line its chain goes on at once and only the rest is computed again.
+ *
+ * Each line is formatted in memory and written whole with pwrite at the end of the last whole
+ * line (so a line can never fuse with the next one); a write that fails (a full disk) is
+ * truncated back, and the line stays in memory and is tried again before the next line and by
+ * gr_sweep_journal_flush. The file is opened once, locked (fcntl F_SETLK, whole file) for the
+ * run so that a second sweep on it is refused, and read through the same descriptor: closing
+ * any descriptor of the file would drop a POSIX lock. It is appended to in place, not through
+ * gr_outfile: it is a log that must survive an interruption, not an output that appears
+ * whole; gr_outfile_claim makes it an output of the run all the same, so no other output of
+ * the run (a --csv of the same name) can replace it.
+ *
+ * GEARRIG_JOURNAL_STOP_AFTER=K (for tests, as GEARRIG_FAIL_ALLOC_AFTER): the process stops
+ * itself (SIGSTOP) right after writing its K-th line, inside the lock that serialises the
+ * writers, so a test can interrupt a sweep at a known point without racing it. */
 
-#define JOURNAL_MAGIC "gearrig-sweep-journal 1"
+#define JOURNAL_MAGIC "gearrig-sweep-journal 2"
+#if !defined(F_OFD_SETLK) && defined(__linux__)
+#define F_OFD_SETLK 37 /* <fcntl.h> defines it only under _GNU_SOURCE; Linux's value */
+#endif
+#ifndef F_OFD_SETLK
+#define F_OFD_SETLK F_SETLK
+#endif
+
+/* A growing text line. */
+typedef struct {
+    char *s;
+    size_t len, cap;
+    bool oom;
+} linebuf;
+
+static void
+lb_printf(linebuf *b, const char *fmt, ...)
+{
+    if (b->oom)
+        return;
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        int n = vsnprintf(b->s ? b->s + b->len : NULL, b->s ? b->cap - b->len : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->oom = true;
+            return;
+        }
+        if (b->s && b->len + (size_t)n < b->cap) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t cap = 2 * (b->len + (size_t)n + 1) + 256;
+        char *ns = realloc(b->s, cap);
+        if (!ns) {
+            b->oom = true;
+            return;
+        }
+        b->s = ns;
+        b->cap = cap;
+    }
+}
+
+static void
+lb_values(linebuf *b, const double *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        lb_printf(b, " %.17g", v[i]);
+}
+
+/* End the line: " #<hash of what precedes>\n". */
+static void
+lb_seal(linebuf *b)
+{
+    uint64_t h = gr_fnv1a(GR_FNV_OFFSET, b->s ? b->s : "", b->len);
+    lb_printf(b, " #%016" PRIx64 "\n", h);
+}
 
 struct gr_sweep_journal {
-    FILE *f;
+    int fd;
     char *path;
     const gr_system *sys;
     size_t steps;
     gr_sweep_point *loaded; /* 2 * steps slots: (up, index), then (down, index) */
     bool *have;
-    size_t nloaded;
-    bool write_failed;
+    gr_sweep_point *part; /* chain parts, the same slots */
+    bool *have_part;
+    size_t nloaded, nparts;
+    off_t end;             /* the end of the last whole line: where the next one goes */
+    char **pending;        /* sealed lines not yet written (a full disk), oldest first */
+    size_t npending, cappending;
+    int write_errno;       /* errno of the last failed write, 0 when none */
+    bool lost;             /* a line could not even be kept in memory */
+    long written;          /* lines this run wrote */
+    long stop_after;       /* GEARRIG_JOURNAL_STOP_AFTER, 0: none */
 };
 
 static size_t
@@ -739,42 +870,47 @@ journal_slot(const gr_sweep_journal *jr, const gr_sweep_point *pt)
     return (pt->direction > 0 ? 0 : jr->steps) + (size_t)pt->index;
 }
 
-/* The settings line: everything that changes a point's numbers. */
+/* The settings line (without its hash): everything that changes a point's numbers. */
 static char *
 journal_header(const gr_system *sys, const gr_sweep_cfg *cfg)
 {
     gr_poincare_cfg pc = cfg->poincare;
     gr_lyap_cfg lc = cfg->lyap;
-    if (gr_poincare_cfg_check(&pc) != GR_OK || (cfg->lyapunov && gr_lyap_cfg_check(&lc) != GR_OK))
+    if (gr_poincare_cfg_check(&pc) != GR_OK)
+        return NULL;
+    /* periods 0 means sample_periods (sweep.h), as gr_sweep_run reads it; checked as such
+     * (found by QA: --lyapunov --journal failed with the default periods) */
+    if (lc.periods == 0)
+        lc.periods = pc.sample_periods;
+    if (cfg->lyapunov && gr_lyap_cfg_check(&lc) != GR_OK)
         return NULL;
     const char *tag = cfg->journal_tag ? cfg->journal_tag : "";
-    if (strchr(tag, '\n'))
-        return NULL; /* the header is one line */
-    size_t cap = 1024 + 32 * sys->n + strlen(tag);
-    char *h = malloc(cap);
-    if (!h)
-        return NULL;
-    int len = snprintf(h, cap,
-                       "%s n=%zu nout=%zu param=%s from=%.17g to=%.17g steps=%ld direction=%d "
-                       "chains=%ld continue=%d transient=%ld samples=%ld period_max=%d "
-                       "period_rtol=%.17g period_atol_factor=%.17g settle_ratio=%.17g "
-                       "lambda_zero=%.17g nu_chaos=%.17g lyapunov=%d lyap_periods=%ld "
-                       "renorm=%ld d0=%.17g batches=%ld rtol=%.17g atol=%.17g y0=",
-                       JOURNAL_MAGIC, sys->n, sys->nout, sys->param_name ? sys->param_name : "",
-                       cfg->from, cfg->to, cfg->steps, (int)cfg->direction,
-                       cfg->chains ? cfg->chains : 1, (int)cfg->continue_from,
-                       pc.transient_periods, pc.sample_periods, pc.period_max, pc.period_rtol,
-                       pc.period_atol_factor, pc.settle_ratio, pc.lambda_zero_per_period,
-                       pc.nu_chaos, (int)cfg->lyapunov,
-                       cfg->lyapunov ? (lc.periods ? lc.periods : pc.sample_periods) : 0L,
-                       cfg->lyapunov ? lc.renorm_periods : 0L, cfg->lyapunov ? lc.d0 : 0.0,
-                       cfg->lyapunov ? lc.batches : 0L, sys->ode.rtol, sys->ode.atol);
-    for (size_t i = 0; i < sys->n && len > 0 && (size_t)len < cap; i++)
-        len += snprintf(h + len, cap - (size_t)len, "%s%.17g", i ? "," : "", cfg->y0[i]);
+    if (strchr(tag, '\n') || strchr(tag, '#'))
+        return NULL; /* the header is one line, and '#' starts its hash */
+    linebuf b = {0};
+    lb_printf(&b,
+              "%s n=%zu nout=%zu param=%s from=%.17g to=%.17g steps=%ld direction=%d "
+              "chains=%ld continue=%d transient=%ld samples=%ld period_max=%d "
+              "period_rtol=%.17g period_atol_factor=%.17g settle_ratio=%.17g "
+              "lambda_zero=%.17g nu_chaos=%.17g lyapunov=%d lyap_periods=%ld "
+              "renorm=%ld d0=%.17g batches=%ld rtol=%.17g atol=%.17g y0=",
+              JOURNAL_MAGIC, sys->n, sys->nout, sys->param_name ? sys->param_name : "",
+              cfg->from, cfg->to, cfg->steps, (int)cfg->direction, cfg->chains ? cfg->chains : 1,
+              (int)cfg->continue_from, pc.transient_periods, pc.sample_periods, pc.period_max,
+              pc.period_rtol, pc.period_atol_factor, pc.settle_ratio, pc.lambda_zero_per_period,
+              pc.nu_chaos, (int)cfg->lyapunov, cfg->lyapunov ? lc.periods : 0L,
+              cfg->lyapunov ? lc.renorm_periods : 0L, cfg->lyapunov ? lc.d0 : 0.0,
+              cfg->lyapunov ? lc.batches : 0L, sys->ode.rtol, sys->ode.atol);
+    for (size_t i = 0; i < sys->n; i++)
+        lb_printf(&b, "%s%.17g", i ? "," : "", cfg->y0[i]);
     /* The caller's part comes last, so that the settings above keep their place. */
-    if (len > 0 && (size_t)len < cap && *tag)
-        snprintf(h + len, cap - (size_t)len, " %s", tag);
-    return h;
+    if (*tag)
+        lb_printf(&b, " %s", tag);
+    if (b.oom) {
+        free(b.s);
+        return NULL;
+    }
+    return b.s;
 }
 
 /* The first field (up to a space) where two header lines differ, for the message: its
@@ -795,42 +931,120 @@ journal_first_difference(const char *a, const char *b, char *name, size_t cap)
     snprintf(name, cap, "%.*s", (int)(n < cap ? n : cap - 1), f);
 }
 
+/* The samples and outputs of a point: count, then (when count > 0) t_first, period, the
+ * samples, extent, peak, and the outputs behind a flag. */
 static void
-put_values(FILE *f, const double *v, size_t n)
+put_samples(linebuf *b, const gr_system *sys, const gr_sweep_point *pt)
 {
-    for (size_t i = 0; i < n; i++)
-        fprintf(f, " %.17g", v[i]);
+    const gr_poincare *p = &pt->samples;
+    lb_printf(b, " %zu", p->pts ? p->count : (size_t)0);
+    if (!p->pts || p->count == 0)
+        return;
+    lb_printf(b, " %.17g %.17g", p->t_first, p->period);
+    lb_values(b, p->pts, p->count * p->n);
+    lb_values(b, p->extent, p->n);
+    lb_values(b, p->peak, p->n);
+    lb_printf(b, " %d", pt->outputs != NULL);
+    if (pt->outputs)
+        lb_values(b, pt->outputs, p->count * sys->nout);
+}
+
+/* Write one sealed line whole at jr->end; on failure cut back what got written. */
+static int
+write_whole(gr_sweep_journal *jr, const char *line)
+{
+    size_t len = strlen(line), done = 0;
+    while (done < len) {
+        ssize_t w = pwrite(jr->fd, line + done, len - done, jr->end + (off_t)done);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0) {
+            jr->write_errno = w < 0 ? errno : EIO;
+            /* Cut the part that got written: a later line starts at jr->end anyway (pwrite,
+             * not append), and this one is written again whole. */
+            if (done > 0 && ftruncate(jr->fd, jr->end) != 0)
+                (void)0; /* the next line overwrites the part from jr->end on */
+            return GR_EIO;
+        }
+        done += (size_t)w;
+    }
+    jr->end += (off_t)len;
+    if (++jr->written == jr->stop_after)
+        raise(SIGSTOP); /* GEARRIG_JOURNAL_STOP_AFTER: see above */
+    return GR_OK;
+}
+
+/* The pending lines, oldest first; GR_OK when none is left. */
+static int
+write_pending(gr_sweep_journal *jr)
+{
+    size_t k = 0;
+    while (k < jr->npending && write_whole(jr, jr->pending[k]) == GR_OK)
+        free(jr->pending[k++]);
+    memmove(jr->pending, jr->pending + k, (jr->npending - k) * sizeof *jr->pending);
+    jr->npending -= k;
+    return jr->npending ? GR_EIO : GR_OK;
+}
+
+/* Journal one line (taken over): now, or kept for later when the disk refuses it. */
+static void
+journal_emit(gr_sweep_journal *jr, linebuf *b)
+{
+    if (b->oom) {
+        free(b->s);
+        jr->lost = true;
+        return;
+    }
+    lb_seal(b);
+    if (write_pending(jr) == GR_OK && !b->oom && write_whole(jr, b->s) == GR_OK) {
+        free(b->s);
+        return;
+    }
+    if (jr->npending == jr->cappending) {
+        size_t cap = jr->cappending ? 2 * jr->cappending : 16;
+        char **more = realloc(jr->pending, cap * sizeof *more);
+        if (!more) {
+            free(b->s);
+            jr->lost = true;
+            return;
+        }
+        jr->pending = more;
+        jr->cappending = cap;
+    }
+    jr->pending[jr->npending++] = b->s;
 }
 
 static void
 journal_write(const gr_system *sys, const gr_sweep_point *pt, void *ctx)
 {
     gr_sweep_journal *jr = ctx;
-    const gr_poincare *p = &pt->samples;
     if (pt->status != GR_OK)
         return; /* failed points are computed again on resuming */
-    FILE *f = jr->f;
-    fprintf(f, "point %d %ld %.17g %d %d %d %.17g %.17g %.17g %d %d", pt->direction, pt->index,
-            pt->period, (int)pt->cls.motion, pt->cls.period, (int)pt->cls.settled,
-            pt->cls.residual, pt->cls.trend, pt->cls.nu_per_period, (int)pt->cls.lambda_used,
-            (int)pt->has_lyap);
+    linebuf b = {0};
+    lb_printf(&b, "point %d %ld %.17g %d %d %d %.17g %.17g %.17g %d %d", pt->direction,
+              pt->index, pt->period, (int)pt->cls.motion, pt->cls.period, (int)pt->cls.settled,
+              pt->cls.residual, pt->cls.trend, pt->cls.nu_per_period, (int)pt->cls.lambda_used,
+              (int)pt->has_lyap);
     const gr_lyap *l = &pt->lyap;
-    fprintf(f, " %.17g %.17g %.17g %.17g %ld %.17g", l->per_time, l->per_period, l->se_per_time,
-            l->se_per_period, l->intervals, l->span);
-    fprintf(f, " %zu %.17g %.17g", p->count, p->t_first, p->period);
-    put_values(f, p->pts, p->count * p->n);
-    put_values(f, p->extent, p->n);
-    put_values(f, p->peak, p->n);
-    fprintf(f, " %d", pt->outputs != NULL);
-    if (pt->outputs)
-        put_values(f, pt->outputs, p->count * sys->nout);
-    put_values(f, pt->y_end, sys->n);
-    fputc('\n', f);
-    if (fflush(f) != 0 || ferror(f))
-        jr->write_failed = true;
+    lb_printf(&b, " %.17g %.17g %.17g %.17g %ld %.17g", l->per_time, l->per_period,
+              l->se_per_time, l->se_per_period, l->intervals, l->span);
+    put_samples(&b, sys, pt);
+    lb_values(&b, pt->y_end, sys->n);
+    journal_emit(jr, &b);
 }
 
-/* Read numbers from a line; false when it runs out or a field is not a number. */
+static void
+journal_chain(const gr_system *sys, const gr_sweep_point *pt, void *ctx)
+{
+    gr_sweep_journal *jr = ctx;
+    linebuf b = {0};
+    lb_printf(&b, "chain %d %ld %.17g", pt->direction, pt->index, pt->period);
+    put_samples(&b, sys, pt);
+    lb_values(&b, pt->y_end, sys->n);
+    journal_emit(jr, &b);
+}
+
+/* Read numbers from a line; ok turns false when it runs out or a field is not a number. */
 typedef struct {
     const char *s;
     bool ok;
@@ -866,56 +1080,83 @@ next_values(cursor *c, double *v, size_t n)
     return c->ok;
 }
 
-/* One point line into *pt (its arrays allocated here); false on a malformed line. */
+/* The samples part (see put_samples) into pt; false when malformed. */
 static bool
-journal_parse(const gr_sweep_journal *jr, const char *line, gr_sweep_point *pt)
+parse_samples(const gr_sweep_journal *jr, cursor *c, gr_sweep_point *pt, bool required)
 {
     const size_t n = jr->sys->n, nout = jr->sys->nout;
-    if (strncmp(line, "point ", 6) != 0)
+    long count = next_long(c);
+    if (!c->ok || count < (required ? 1 : 0) || count > 100000000L)
         return false;
-    cursor c = {.s = line + 6, .ok = true};
-    memset(pt, 0, sizeof *pt);
-    pt->direction = (int)next_long(&c);
-    pt->index = next_long(&c);
-    pt->period = next_double(&c);
-    pt->cls.motion = (gr_motion)next_long(&c);
-    pt->cls.period = (int)next_long(&c);
-    pt->cls.settled = next_long(&c) != 0;
-    pt->cls.residual = next_double(&c);
-    pt->cls.trend = next_double(&c);
-    pt->cls.nu_per_period = next_double(&c);
-    pt->cls.lambda_used = next_long(&c) != 0;
-    pt->has_lyap = next_long(&c) != 0;
-    pt->lyap.per_time = next_double(&c);
-    pt->lyap.per_period = next_double(&c);
-    pt->lyap.se_per_time = next_double(&c);
-    pt->lyap.se_per_period = next_double(&c);
-    pt->lyap.intervals = next_long(&c);
-    pt->lyap.span = next_double(&c);
-    long count = next_long(&c);
+    if (count == 0)
+        return true;
     gr_poincare *p = &pt->samples;
-    p->t_first = next_double(&c);
-    p->period = next_double(&c);
-    if (!c.ok || (pt->direction != 1 && pt->direction != -1) || pt->index < 0
-        || (size_t)pt->index >= jr->steps || count < 1 || count > 100000000L)
-        return false;
+    p->t_first = next_double(c);
+    p->period = next_double(c);
     p->n = n;
     p->count = (size_t)count;
     p->pts = malloc(p->count * n * sizeof *p->pts);
     p->extent = malloc(n * sizeof *p->extent);
     p->peak = malloc(n * sizeof *p->peak);
-    pt->y_end = malloc(n * sizeof *pt->y_end);
-    if (!p->pts || !p->extent || !p->peak || !pt->y_end)
+    if (!c->ok || !p->pts || !p->extent || !p->peak)
         return false;
-    if (!next_values(&c, p->pts, p->count * n) || !next_values(&c, p->extent, n)
-        || !next_values(&c, p->peak, n))
+    if (!next_values(c, p->pts, p->count * n) || !next_values(c, p->extent, n)
+        || !next_values(c, p->peak, n))
         return false;
-    if (next_long(&c)) {
+    long has_out = next_long(c);
+    if (!c->ok || (has_out != 0 && has_out != 1))
+        return false;
+    if (has_out) {
         if (!nout || !(pt->outputs = malloc(p->count * nout * sizeof *pt->outputs))
-            || !next_values(&c, pt->outputs, p->count * nout))
+            || !next_values(c, pt->outputs, p->count * nout))
             return false;
     }
-    if (!next_values(&c, pt->y_end, n))
+    return true;
+}
+
+/* One record (its hash already checked and cut off) into *pt, its arrays allocated here;
+ * *whole tells a `point` from a `chain`. False on a malformed line. */
+static bool
+journal_parse(const gr_sweep_journal *jr, const char *line, gr_sweep_point *pt, bool *whole)
+{
+    const size_t n = jr->sys->n;
+    memset(pt, 0, sizeof *pt);
+    cursor c = {.ok = true};
+    if (strncmp(line, "point ", 6) == 0)
+        *whole = true;
+    else if (strncmp(line, "chain ", 6) == 0)
+        *whole = false;
+    else
+        return false;
+    c.s = line + 6;
+    pt->direction = (int)next_long(&c);
+    pt->index = next_long(&c);
+    pt->period = next_double(&c);
+    if (!c.ok || (pt->direction != 1 && pt->direction != -1) || pt->index < 0
+        || (size_t)pt->index >= jr->steps)
+        return false;
+    if (*whole) {
+        long motion = next_long(&c);
+        pt->cls.motion = (gr_motion)motion;
+        pt->cls.period = (int)next_long(&c);
+        pt->cls.settled = next_long(&c) != 0;
+        pt->cls.residual = next_double(&c);
+        pt->cls.trend = next_double(&c);
+        pt->cls.nu_per_period = next_double(&c);
+        pt->cls.lambda_used = next_long(&c) != 0;
+        pt->has_lyap = next_long(&c) != 0;
+        pt->lyap.per_time = next_double(&c);
+        pt->lyap.per_period = next_double(&c);
+        pt->lyap.se_per_time = next_double(&c);
+        pt->lyap.se_per_period = next_double(&c);
+        pt->lyap.intervals = next_long(&c);
+        pt->lyap.span = next_double(&c);
+        if (!c.ok || motion < 0 || motion == GR_MOTION_FAILED || motion > 16)
+            return false;
+    }
+    if (!parse_samples(jr, &c, pt, *whole))
+        return false;
+    if (!(pt->y_end = malloc(n * sizeof *pt->y_end)) || !next_values(&c, pt->y_end, n))
         return false;
     while (*c.s == ' ')
         c.s++;
@@ -941,15 +1182,13 @@ copy_of(const double *v, size_t n)
     return c;
 }
 
+/* Copy a loaded record's samples and outputs into pt; false when memory runs out. */
 static bool
-journal_resume(const gr_system *sys, gr_sweep_point *pt, void *ctx)
+copy_samples(const gr_system *sys, gr_sweep_point *pt, const gr_sweep_point *from)
 {
-    gr_sweep_journal *jr = ctx;
-    size_t k = journal_slot(jr, pt);
-    if (!jr->have[k])
-        return false;
-    const gr_sweep_point *from = &jr->loaded[k];
     const gr_poincare *p = &from->samples;
+    if (!p->pts)
+        return true; /* a chain part without samples (GR_CONTINUE_TRANSIENT) */
     gr_poincare q = *p;
     q.pts = copy_of(p->pts, p->count * p->n);
     q.extent = copy_of(p->extent, p->n);
@@ -958,152 +1197,264 @@ journal_resume(const gr_system *sys, gr_sweep_point *pt, void *ctx)
     if (!q.pts || !q.extent || !q.peak || (from->outputs && !outputs)) {
         gr_poincare_free(&q);
         free(outputs);
-        return false; /* out of memory: compute it again instead */
+        return false;
     }
+    pt->samples = q;
+    pt->outputs = outputs;
+    return true;
+}
+
+static bool
+journal_resume(const gr_system *sys, gr_sweep_point *pt, void *ctx)
+{
+    gr_sweep_journal *jr = ctx;
+    size_t k = journal_slot(jr, pt);
+    if (!jr->have[k])
+        return false;
+    const gr_sweep_point *from = &jr->loaded[k];
+    if (!copy_samples(sys, pt, from))
+        return false; /* out of memory: compute it again instead */
     pt->period = from->period;
     pt->cls = from->cls;
     pt->has_lyap = from->has_lyap;
     pt->lyap = from->lyap;
-    pt->samples = q;
-    pt->outputs = outputs;
     memcpy(pt->y_end, from->y_end, sys->n * sizeof *pt->y_end);
     return true;
 }
 
-/* One line of any length from f into *buf (grown as needed); false at the end of the
- * file. *complete tells whether it ended with a newline. */
 static bool
-read_line(FILE *f, char **buf, size_t *cap, bool *complete)
+journal_resume_chain(const gr_system *sys, gr_sweep_point *pt, void *ctx)
 {
-    size_t len = 0;
-    int ch;
-    while ((ch = fgetc(f)) != EOF) {
-        if (len + 2 > *cap) {
-            size_t ncap = *cap ? 2 * *cap : 4096;
-            char *nb = realloc(*buf, ncap);
-            if (!nb)
-                return false;
-            *buf = nb;
-            *cap = ncap;
-        }
-        if (ch == '\n') {
-            (*buf)[len] = '\0';
-            *complete = true;
-            return true;
-        }
-        (*buf)[len++] = (char)ch;
-    }
-    if (len == 0)
+    gr_sweep_journal *jr = ctx;
+    size_t k = journal_slot(jr, pt);
+    if (!jr->have_part[k])
         return false;
-    (*buf)[len] = '\0';
-    *complete = false;
+    const gr_sweep_point *from = &jr->part[k];
+    if (!copy_samples(sys, pt, from))
+        return false;
+    pt->period = from->period;
+    memcpy(pt->y_end, from->y_end, sys->n * sizeof *pt->y_end);
     return true;
 }
 
-/* Cut a file after its last newline (an interrupted write leaves a partial line). */
-static int
-truncate_to_complete_lines(const char *path)
+/* Check a line's hash and cut it off (line is modified); false when it does not match. */
+static bool
+unseal(char *line)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return gr_error(GR_EIO, "cannot reopen the journal: '%s'", path);
-    long keep = 0, pos = 0;
-    int ch;
-    while ((ch = fgetc(f)) != EOF) {
-        pos++;
-        if (ch == '\n')
-            keep = pos;
+    size_t len = strlen(line);
+    if (len < 18 || line[len - 18] != ' ' || line[len - 17] != '#')
+        return false;
+    char *end;
+    errno = 0;
+    unsigned long long want = strtoull(line + len - 16, &end, 16);
+    if (errno || *end != '\0' || strspn(line + len - 16, "0123456789abcdef") != 16)
+        return false;
+    line[len - 18] = '\0';
+    return gr_fnv1a(GR_FNV_OFFSET, line, len - 18) == (uint64_t)want;
+}
+
+/* The whole file behind fd into a NUL-terminated buffer (caller frees); NULL on error. */
+static char *
+read_all(int fd, size_t *len)
+{
+    size_t cap = 65536, n = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        if (n + 1 == cap) {
+            char *nb = realloc(buf, 2 * cap);
+            if (!nb)
+                break;
+            buf = nb;
+            cap *= 2;
+        }
+        ssize_t r = pread(fd, buf + n, cap - n - 1, (off_t)n);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r < 0)
+            break;
+        if (r == 0) {
+            buf[n] = '\0';
+            *len = n;
+            return buf;
+        }
+        n += (size_t)r;
     }
-    fclose(f);
-    if (truncate(path, (off_t)keep) != 0)
-        return gr_error(GR_EIO, "cannot cut the partial last line of the journal: '%s'", path);
+    free(buf);
+    return NULL;
+}
+
+/* Keep a parsed record in its slot (a later line of the same kind replaces an earlier one;
+ * a chain part with samples is worth more than one without). */
+static void
+keep_record(gr_sweep_journal *jr, gr_sweep_point *pt, bool whole)
+{
+    size_t k = journal_slot(jr, pt);
+    gr_sweep_point *slots = whole ? jr->loaded : jr->part;
+    bool *have = whole ? jr->have : jr->have_part;
+    if (have[k] && !whole && slots[k].samples.pts && !pt->samples.pts) {
+        point_free(pt);
+        return;
+    }
+    if (have[k])
+        point_free(&slots[k]);
+    else if (whole)
+        jr->nloaded++;
+    else
+        jr->nparts++;
+    slots[k] = *pt;
+    have[k] = true;
+}
+
+/* Read the journal in buf (len bytes): the header line (with its hash) must be `want`; the
+ * records go into their slots. *keep gets the length of the whole lines to keep (a last
+ * line cut short by an interruption is dropped), or -1 when the file holds no whole first
+ * line but the beginning of `want` (a header cut before its newline): start afresh. */
+static int
+journal_read(gr_sweep_journal *jr, char *buf, size_t len, const char *want, const char *body,
+             long *keep)
+{
+    const char *path = jr->path;
+    char *nl = memchr(buf, '\n', len);
+    *keep = 0;
+    if (!nl) {
+        if (len <= strlen(want) && memcmp(buf, want, len) == 0) {
+            *keep = -1; /* empty, or the header cut short: nothing was journalled */
+            return GR_OK;
+        }
+        return gr_error(GR_EFORMAT, "%s:1: not a sweep journal (no whole first line): '%s'",
+                        path, path);
+    }
+    *nl = '\0';
+    if (strncmp(buf, "gearrig-sweep-journal 1 ", 24) == 0)
+        return gr_error(GR_EFORMAT, "%s:1: journal of an older gearrig (format 1, without "
+                        "checksums): '%s'", path, path);
+    if (strlen(buf) + 1 != strlen(want) || memcmp(buf, want, strlen(buf)) != 0) {
+        char field[64];
+        char *h = buf;
+        bool sealed = unseal(h);
+        journal_first_difference(h, body, field, sizeof field);
+        return gr_error(GR_EFORMAT, "%s:1: journal written by a sweep with other settings "
+                        "(or not a journal%s; first difference at %s): '%s'", path,
+                        sealed ? "" : ", or a damaged first line", field, path);
+    }
+    char *line = nl + 1;
+    long lineno = 1;
+    *keep = (long)(line - buf);
+    while ((size_t)(line - buf) < len) {
+        lineno++;
+        nl = memchr(line, '\n', len - (size_t)(line - buf));
+        if (!nl)
+            break; /* cut short by an interruption: that record is computed again */
+        *nl = '\0';
+        if (!unseal(line))
+            return gr_error(GR_EFORMAT, "%s:%ld: journal line fails its checksum (changed or "
+                            "damaged): '%s'", path, lineno, path);
+        gr_sweep_point pt;
+        bool whole;
+        if (!journal_parse(jr, line, &pt, &whole)) {
+            point_free(&pt);
+            return gr_error(GR_EFORMAT, "%s:%ld: malformed journal line: '%s'", path, lineno,
+                            path);
+        }
+        keep_record(jr, &pt, whole);
+        line = nl + 1;
+        *keep = (long)(line - buf);
+    }
     return GR_OK;
 }
 
 gr_sweep_journal *
 gr_sweep_journal_open(const char *path, const gr_system *sys, gr_sweep_cfg *cfg)
 {
-    char *header = cfg->y0 ? journal_header(sys, cfg) : NULL;
+    char *body = cfg->y0 ? journal_header(sys, cfg) : NULL;
     gr_sweep_journal *jr = calloc(1, sizeof *jr);
     size_t steps = cfg->steps > 0 ? (size_t)cfg->steps : 1;
-    if (!header || !jr) {
-        free(header);
+    if (!body || !jr) {
+        free(body);
         free(jr);
         gr_error(GR_EINVAL, "cannot start a journal for these sweep settings: '%s'", path);
         return NULL;
     }
+    jr->fd = -1;
     jr->sys = sys;
     jr->steps = steps;
     jr->path = strdup(path);
     jr->loaded = calloc(2 * steps, sizeof *jr->loaded);
     jr->have = calloc(2 * steps, sizeof *jr->have);
-    char *line = NULL;
-    size_t cap = 0;
+    jr->part = calloc(2 * steps, sizeof *jr->part);
+    jr->have_part = calloc(2 * steps, sizeof *jr->have_part);
+    const char *stop = getenv("GEARRIG_JOURNAL_STOP_AFTER");
+    jr->stop_after = stop ? strtol(stop, NULL, 10) : 0;
+    linebuf header = {0};
+    lb_printf(&header, "%s", body);
+    lb_seal(&header);
+    char *buf = NULL;
+    size_t len = 0;
+    long keep = 0;
     int rc = GR_OK;
-    if (!jr->path || !jr->loaded || !jr->have) {
+    if (!jr->path || !jr->loaded || !jr->have || !jr->part || !jr->have_part || header.oom) {
         rc = gr_error(GR_ENOMEM, "out of memory for a journal: '%s'", path);
         goto out;
     }
-    FILE *in = fopen(path, "r");
-    bool complete = true, fresh = in == NULL;
-    long lineno = 0;
-    if (in) {
-        if (!read_line(in, &line, &cap, &complete)) {
-            fresh = true; /* an empty file */
-        } else if (strcmp(line, header) != 0) {
-            char field[64];
-            journal_first_difference(line, header, field, sizeof field);
-            rc = gr_error(GR_EFORMAT, "%s:1: journal written by a sweep with other settings "
-                          "(or not a journal; first difference at %s): '%s'", path, field, path);
-        } else {
-            lineno = 1;
-            while (rc == GR_OK && read_line(in, &line, &cap, &complete)) {
-                lineno++;
-                if (!complete)
-                    break; /* cut short by an interruption: that point is computed again */
-                gr_sweep_point pt;
-                if (!journal_parse(jr, line, &pt)) {
-                    point_free(&pt);
-                    rc = gr_error(GR_EFORMAT, "%s:%ld: malformed journal line: '%s'", path,
-                                  lineno, path);
-                    break;
-                }
-                size_t k = journal_slot(jr, &pt);
-                if (jr->have[k])
-                    point_free(&jr->loaded[k]);
-                else
-                    jr->nloaded++;
-                jr->loaded[k] = pt;
-                jr->have[k] = true;
-            }
-        }
-        fclose(in);
-    }
-    if (rc != GR_OK)
+    /* An output of this run: never an input, never the place of another output. */
+    if ((rc = gr_outfile_claim(path)) != GR_OK)
         goto out;
-    if (!complete) {
-        /* Drop the cut line, so that appending starts on a line of its own. */
-        if (truncate_to_complete_lines(path) != GR_OK) {
-            rc = GR_EIO;
-            goto out;
-        }
-    }
-    jr->f = fopen(path, "a");
-    if (!jr->f) {
-        rc = gr_error(GR_EIO, "cannot open the journal for appending: '%s'", path);
+    jr->fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NONBLOCK, 0666);
+    struct stat st;
+    if (jr->fd < 0 || fstat(jr->fd, &st) != 0) {
+        rc = gr_error(GR_EIO, "cannot open the journal (%s): '%s'", strerror(errno), path);
         goto out;
     }
-    if (fresh && (fprintf(jr->f, "%s\n", header) < 0 || fflush(jr->f) != 0)) {
-        rc = gr_error(GR_EIO, "cannot write the journal: '%s'", path);
+    if (!S_ISREG(st.st_mode)) {
+        rc = gr_error(GR_EIO, "the journal is not a regular file: '%s'", path);
         goto out;
     }
+    /* An open file description lock where the kernel has one (Linux 3.15): it conflicts
+     * with a second open even in the same process, and closing another descriptor of the
+     * file does not drop it. Else a POSIX record lock, per process. */
+    struct flock lk = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = 0, .l_len = 0};
+    int locked = fcntl(jr->fd, F_OFD_SETLK, &lk);
+    if (locked != 0 && errno == EINVAL)
+        locked = fcntl(jr->fd, F_SETLK, &lk);
+    if (locked != 0) {
+        if (errno == EACCES || errno == EAGAIN)
+            rc = gr_error(GR_EIO, "the journal is in use by another sweep (it holds the lock): "
+                          "'%s'", path);
+        else
+            rc = gr_error(GR_EIO, "cannot lock the journal (%s): '%s'", strerror(errno), path);
+        goto out;
+    }
+    if (!(buf = read_all(jr->fd, &len))) {
+        rc = gr_error(GR_EIO, "cannot read the journal (%s): '%s'", strerror(errno), path);
+        goto out;
+    }
+    if ((rc = journal_read(jr, buf, len, header.s, body, &keep)) != GR_OK)
+        goto out;
+    /* Drop a cut line (or a cut header), so that appending starts on a line of its own. */
+    if ((keep < 0 ? 0 : (size_t)keep) != len && ftruncate(jr->fd, keep < 0 ? 0 : keep) != 0) {
+        rc = gr_error(GR_EIO, "cannot cut the partial last line of the journal (%s): '%s'",
+                      strerror(errno), path);
+        goto out;
+    }
+    jr->end = keep < 0 ? 0 : keep;
+    if (keep <= 0 && write_whole(jr, header.s) != GR_OK) {
+        rc = gr_error(GR_EIO, "cannot write the journal (%s): '%s'", strerror(jr->write_errno),
+                      path);
+        if (ftruncate(jr->fd, 0) != 0)
+            (void)0; /* a cut header is started afresh by the next run */
+        goto out;
+    }
+    jr->written = 0; /* the header is not counted by GEARRIG_JOURNAL_STOP_AFTER */
     cfg->on_point = journal_write;
+    cfg->on_chain = journal_chain;
     cfg->on_point_ctx = jr;
     cfg->resume = journal_resume;
+    cfg->resume_chain = journal_resume_chain;
     cfg->resume_ctx = jr;
 out:
-    free(line);
-    free(header);
+    free(buf);
+    free(body);
+    free(header.s);
     if (rc != GR_OK) {
         gr_sweep_journal_close(jr);
         return NULL;
@@ -1117,21 +1468,59 @@ gr_sweep_journal_resumed(const gr_sweep_journal *jr)
     return jr->nloaded;
 }
 
+size_t
+gr_sweep_journal_resumed_parts(const gr_sweep_journal *jr)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < 2 * jr->steps; k++)
+        n += jr->have_part[k] && !jr->have[k];
+    return n;
+}
+
+size_t
+gr_sweep_journal_pending(const gr_sweep_journal *jr)
+{
+    return jr->npending;
+}
+
+int
+gr_sweep_journal_flush(gr_sweep_journal *jr)
+{
+    if (write_pending(jr) == GR_OK)
+        return GR_OK;
+    int e = jr->write_errno;
+    gr_error(GR_EIO, "cannot write %zu lines of the journal (%s): '%s'", jr->npending,
+             strerror(e), jr->path);
+    errno = e;
+    return GR_EIO;
+}
+
 int
 gr_sweep_journal_close(gr_sweep_journal *jr)
 {
     if (!jr)
         return GR_OK;
     int rc = GR_OK;
-    if (jr->write_failed)
-        rc = gr_error(GR_EIO, "a write to the journal failed: '%s'", jr->path);
-    if (jr->f && fclose(jr->f) != 0 && rc == GR_OK)
-        rc = gr_error(GR_EIO, "cannot close the journal: '%s'", jr->path);
-    for (size_t k = 0; jr->loaded && k < 2 * jr->steps; k++)
+    if (jr->fd >= 0 && jr->npending && gr_sweep_journal_flush(jr) != GR_OK)
+        rc = gr_error(GR_EIO, "%zu records not journalled, a write to the journal failed (%s): "
+                      "'%s'", jr->npending, strerror(jr->write_errno), jr->path);
+    else if (jr->lost)
+        rc = gr_error(GR_ENOMEM, "out of memory for a journal line: '%s'", jr->path);
+    if (jr->fd >= 0 && close(jr->fd) != 0 && rc == GR_OK)
+        rc = gr_error(GR_EIO, "cannot close the journal (%s): '%s'", strerror(errno), jr->path);
+    for (size_t k = 0; jr->loaded && jr->have && k < 2 * jr->steps; k++)
         if (jr->have[k])
             point_free(&jr->loaded[k]);
+    for (size_t k = 0; jr->part && jr->have_part && k < 2 * jr->steps; k++)
+        if (jr->have_part[k])
+            point_free(&jr->part[k]);
+    for (size_t k = 0; k < jr->npending; k++)
+        free(jr->pending[k]);
+    free(jr->pending);
     free(jr->loaded);
     free(jr->have);
+    free(jr->part);
+    free(jr->have_part);
     free(jr->path);
     free(jr);
     return rc;
