@@ -4,6 +4,8 @@
 #   make deps       install the Debian packages of mk/deps.txt (root with apt-get)
 #   make check      install missing dependencies, build, run every test; non-zero on failure
 #   make asan       the same tests under AddressSanitizer and UndefinedBehaviorSanitizer
+#   make check-stress  two make check at once beside a busy loop per CPU, STRESS_RUNS times
+#                   (default 10) in a row, with a summary; non-zero when any run failed
 #   make report     the main job: geometry of both designs, then reports/cl100/ (simulation
 #                   against test for the four CL-100 setups, with the paper's claims)
 #   make claims     the report, then the claims' verdicts; non-zero when one changes
@@ -63,7 +65,8 @@ PROG     := gearrig
 LIBA     := libgearrig.a
 endif
 
-.PHONY: all deps check asan test-run report claims bench install clean rigdata fuzz
+.PHONY: all deps check asan test-run report claims bench install clean rigdata fuzz \
+        check-stress tests
 # Keep the test objects: they are intermediates of a chained rule, which make would delete.
 .SECONDARY: $(TEST_BIN:=.o)
 all: $(LIBA) $(PROG)
@@ -99,6 +102,13 @@ test-run: $(LIBA) $(PROG) $(TEST_BIN)
 check:
 	@sh mk/check-deps.sh --install $(CC)
 	@$(MAKE) --no-print-directory test-run
+
+# The test programs alone (built, not run).
+tests: $(TEST_BIN)
+
+STRESS_RUNS ?= 10
+check-stress:
+	@STRESS_RUNS=$(STRESS_RUNS) BUILD=$(BUILD) MAKE='$(MAKE)' sh mk/check-stress.sh
 
 asan:
 	@sh mk/check-deps.sh --install $(CC)

@@ -22,6 +22,8 @@
 #include "gearrig/gearset.h"
 #include "gearrig/recording.h"
 
+#include "fuzz/fuzz_journal.h"
+
 #include <math.h>
 
 #define CORPUS "tests/fuzz/corpus/"
@@ -234,6 +236,45 @@ test_fuzz_seeds_of_text_spectra_reach_the_spectrum(void **state)
     tu_rmdir(dir);
 }
 
+/* The journal seeds, built as fuzz_journal.c builds them (the true header, each line
+ * sealed), are read back: whole points and chain parts as written, a cut last line dropped.
+ * The same bytes taken raw (the other mode) fail at the first line. */
+static void
+test_fuzz_seeds_of_journals_are_read_back(void **state)
+{
+    (void)state;
+    const struct {
+        const char *name;
+        size_t whole, parts;
+    } seeds[] = {{"points", 3, 0}, {"chains", 1, 2}, {"cut", 1, 0}};
+    char *dir = tu_tempdir();
+    char *path = strdup(tu_path(dir, "j")), *scratch = strdup(tu_path(dir, "s"));
+    for (size_t k = 0; k < sizeof seeds / sizeof seeds[0]; k++) {
+        char seed[256];
+        snprintf(seed, sizeof seed, CORPUS "journal/%s", seeds[k].name);
+        char *bytes = tu_read(seed);
+        assert_non_null(bytes);
+        fzj_build(path, scratch, (const uint8_t *)bytes, strlen(bytes));
+        gr_system sys = fzj_system();
+        gr_sweep_cfg cfg = fzj_cfg();
+        gr_sweep_journal *jr = gr_sweep_journal_open(path, &sys, &cfg);
+        if (!jr)
+            fail_msg("seed %s: %s", seeds[k].name, gr_errmsg());
+        assert_int_equal(gr_sweep_journal_resumed(jr), seeds[k].whole);
+        assert_int_equal(gr_sweep_journal_resumed_parts(jr), seeds[k].parts);
+        assert_int_equal(gr_sweep_journal_close(jr), GR_OK);
+        bytes[0] = '1';
+        fzj_build(path, scratch, (const uint8_t *)bytes, strlen(bytes));
+        cfg = fzj_cfg();
+        assert_null(gr_sweep_journal_open(path, &sys, &cfg));
+        tu_assert_contains(gr_errmsg(), ":1: ");
+        free(bytes);
+    }
+    free(path);
+    free(scratch);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -244,6 +285,7 @@ main(void)
         cmocka_unit_test(test_fuzz_seeds_of_text_recordings_open),
         cmocka_unit_test(test_fuzz_seeds_of_sidecars_open),
         cmocka_unit_test(test_fuzz_seeds_of_text_spectra_reach_the_spectrum),
+        cmocka_unit_test(test_fuzz_seeds_of_journals_are_read_back),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -9,6 +9,7 @@
  * Determinism: the same inputs run twice, or on 1 and 2 threads, give the same bytes.
  */
 #include "testutil.h"
+#include "tmpfs.h"
 
 #include "gearrig/alloc.h"
 #include "gearrig/config.h"
@@ -431,83 +432,227 @@ test_a_solver_forced_to_fail_in_a_sweep_keeps_every_point_as_failed_in_the_table
     tu_rmdir(dir);
 }
 
-static int
-count_lines(const char *text)
-{
-    int n = 0;
-    for (const char *p = text; p && (p = strchr(p, '\n')); p++)
-        n++;
-    return n;
-}
-
-/* The 24-point sweep of the journal test (that of sweep() with "0.3", "24", "2"). */
+/* The journalled sweep of these tests: 12 damping values both ways with exponents on 2
+ * threads (two chains: the exponent tasks wait behind them; 48 records), or 24 values up
+ * without (24 records; the NULL ends argv before --lyapunov). */
 static void
-journal_sweep_argv(const char **argv, const char *csv, const char *jpath)
+journal_sweep_argv(const char **argv, const char *csv, const char *jpath, bool lyapunov)
 {
     const char *a[] = {NULL, "sweep", "configs/gmbp.ini", "--param", "damping", "--from", "0.05",
-                       "--to", "0.3", "--steps", "24", "--omega", "1.1", "--transient-periods",
-                       "50", "--sample-periods", "32", "--threads", "2", "--csv", csv, "--json",
-                       "--journal", jpath, NULL};
+                       "--to", "0.3", "--steps", lyapunov ? "12" : "24", "--omega", "1.1",
+                       "--transient-periods", "50", "--sample-periods", "32", "--threads", "2",
+                       "--csv", csv, "--journal", jpath, lyapunov ? "--lyapunov" : NULL,
+                       "--direction", "both", NULL};
     memcpy(argv, a, sizeof a);
 }
 
-/* SIGTERM and SIGINT during a sweep with --journal: the journal keeps the finished points
- * (whole lines), and a rerun resumes them to the table an uninterrupted run writes. */
+/* Start the journalled sweep with GEARRIG_JOURNAL_STOP_AFTER=k: it stops itself (SIGSTOP)
+ * right after its k-th journal line, so the test acts at a known point of the run instead of
+ * racing it (issue 18, item 13: the old test polled the journal and lost the race on a busy
+ * machine). Returns the stopped child; fails the test if it ended instead. */
+static pid_t
+spawn_stopped(const char **argv, const char *dir, long k)
+{
+    char v[24];
+    snprintf(v, sizeof v, "%ld", k);
+    hr_opts o = {.env_name = "GEARRIG_JOURNAL_STOP_AFTER", .env_value = v};
+    pid_t pid = hr_spawn(&o, argv, tu_path(dir, "run.out"), tu_path(dir, "run.err"));
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, WUNTRACED), pid);
+    if (!WIFSTOPPED(st)) {
+        char *err = tu_read(tu_path(dir, "run.err"));
+        fail_msg("the sweep did not stop after %ld journal lines (status %d): %s", k, st,
+                 err ? err : "");
+    }
+    return pid;
+}
+
+/* Each record of a journal once, and how many: a resumed record journalled again would mean
+ * it was computed again. */
+static int
+journal_records_once(const char *text)
+{
+    int n = 0;
+    const char *c = strchr(text, '\n');
+    assert_non_null(c);
+    for (c++; *c; c = strchr(c, '\n') + 1, n++) {
+        char kind[8], key[40];
+        int d;
+        long i;
+        assert_int_equal(sscanf(c, "%7s %d %ld", kind, &d, &i), 3);
+        snprintf(key, sizeof key, "\n%s %d %ld ", kind, d, i);
+        const char *first = strstr(text, key);
+        assert_true(first && first + 1 == c); /* this line is its first occurrence */
+        assert_non_null(strchr(c, '\n'));
+    }
+    return n;
+}
+
+/* SIGTERM and SIGINT during a sweep with --journal and exponents: each time after 3 more
+ * journal lines. The journal keeps every record it had (at least the 3 + 3, whole lines),
+ * no CSV is written, and the rerun resumes them all (none is computed or journalled again)
+ * to the table an uninterrupted run writes (issue 18, items 4 and 13). */
 static void
 test_an_interrupted_sweep_resumes_from_its_journal_to_the_same_table(void **state)
 {
     (void)state;
     char *dir = tu_tempdir();
     char *ref = strdup(tu_path(dir, "ref.csv")), *csv = strdup(tu_path(dir, "t.csv"));
-    char *jpath = strdup(tu_path(dir, "j.txt"));
-    tu_result r = sweep(ref, "2", "0.3", "24");
-    assert_int_equal(r.status, 0);
-    tu_run_free(&r);
+    char *jpath = strdup(tu_path(dir, "j.txt")), *jref = strdup(tu_path(dir, "jref.txt"));
+    const char *argv[32];
+    journal_sweep_argv(argv, ref, jref, true);
+    char *err = NULL;
+    assert_int_equal(hr_run(NULL, argv, dir, &err), 0);
+    free(err);
     char *want = tu_read(ref);
     assert_non_null(want);
-    int signals[] = {SIGTERM, SIGINT};
+    int signals[] = {SIGTERM, SIGINT}, kept = 0;
     for (int k = 0; k < 2; k++) {
-        const char *argv[26];
-        journal_sweep_argv(argv, csv, jpath);
-        pid_t pid = hr_spawn(NULL, argv, tu_path(dir, "run.out"), tu_path(dir, "run.err"));
-        /* Wait for the settings line and a few more points than the last pass left. */
-        char *was = tu_read(jpath);
-        int before = was ? count_lines(was) : 1, lines = 0;
-        free(was);
-        for (int waited = 0; waited < 60000; waited += 5) {
-            char *j = tu_read(jpath);
-            lines = count_lines(j);
-            free(j);
-            if (lines >= before + 3)
-                break;
-            sleep_ms(5);
-        }
+        journal_sweep_argv(argv, csv, jpath, true);
+        pid_t pid = spawn_stopped(argv, dir, 3);
         assert_int_equal(kill(pid, signals[k]), 0);
-        int status = hr_wait(pid);
-        if (status == 0)
-            fail_msg("the sweep finished before it was interrupted (journal: %d lines)", lines);
-        assert_int_equal(status, 128 + signals[k]);
+        assert_int_equal(kill(pid, SIGCONT), 0);
+        assert_int_equal(hr_wait(pid), 128 + signals[k]);
         char *j = tu_read(jpath);
         assert_non_null(j);
-        lines = count_lines(j);
-        assert_true(lines >= before + 3 && lines < 1 + 24);
+        int records = journal_records_once(j);
+        assert_true(records >= kept + 3); /* what it had, and the 3 lines of this run */
+        assert_true(records < 2 * 24);   /* 24 points, a chain record and a whole one each */
+        kept = records;
         free(j);
         assert_null(tu_read(csv)); /* no table yet: it is written whole at the end */
     }
-    const char *argv[26];
-    journal_sweep_argv(argv, csv, jpath);
-    char *err = NULL;
+    journal_sweep_argv(argv, csv, jpath, true);
     assert_int_equal(hr_run(NULL, argv, dir, &err), 0);
     free(err);
     char *got = tu_read(csv);
     assert_non_null(got);
     assert_string_equal(got, want);
+    char *j = tu_read(jpath);
+    assert_int_equal(journal_records_once(j), 2 * 24);
+    free(j);
     free(got);
     free(want);
     free(ref);
     free(csv);
     free(jpath);
+    free(jref);
     tu_rmdir(dir);
+}
+
+/* Two sweeps on one journal (issue 18, item 5): the second is refused while the first runs
+ * (stopped, holding the journal), and the first then finishes; the journal cannot be a
+ * table of the same run either. */
+static void
+test_a_second_sweep_on_a_journal_in_use_is_refused(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    char *csv = strdup(tu_path(dir, "t.csv")), *csv2 = strdup(tu_path(dir, "t2.csv"));
+    char *jpath = strdup(tu_path(dir, "j.txt"));
+    const char *argv[32];
+    journal_sweep_argv(argv, csv, jpath, false);
+    pid_t first = spawn_stopped(argv, dir, 1);
+    const char *argv2[32];
+    journal_sweep_argv(argv2, csv2, jpath, false);
+    char *err = NULL;
+    const char *op = strdup(tu_path(dir, "b.out")), *ep = strdup(tu_path(dir, "b.err"));
+    int status = hr_wait(hr_spawn(NULL, argv2, op, ep));
+    err = tu_read(ep);
+    assert_int_equal(status, 1);
+    tu_assert_contains(err, "the journal is in use by another sweep");
+    tu_assert_contains(err, jpath);
+    free(err);
+    assert_null(tu_read(csv2));
+    assert_int_equal(kill(first, SIGCONT), 0);
+    assert_int_equal(hr_wait(first), 0);
+    char *j = tu_read(jpath);
+    assert_int_equal(journal_records_once(j), 24);
+    free(j);
+    /* --journal and --csv on one file: refused before anything is computed */
+    journal_sweep_argv(argv2, jpath, jpath, false);
+    status = hr_wait(hr_spawn(NULL, argv2, op, ep));
+    err = tu_read(ep);
+    assert_int_equal(status, 2);
+    tu_assert_contains(err, "--journal is an output of the run");
+    free(err);
+    j = tu_read(jpath);
+    tu_assert_contains(j, "gearrig-sweep-journal 2 ");
+    free(j);
+    free((void *)(uintptr_t)op);
+    free((void *)(uintptr_t)ep);
+    free(csv);
+    free(csv2);
+    free(jpath);
+    tu_rmdir(dir);
+}
+
+/* A disk full for a moment (issue 18, item 3): all points were computed, no CSV came out
+ * and the journal held two fused lines. On a tmpfs of the test's own, the sweep is stopped
+ * after 2 journal lines, the disk filled, the sweep let go: its journal lines fail (cut
+ * back, kept in memory), and at the end it waits out the full disk with a warning. The test
+ * frees the disk when the warning appears: the sweep then writes the rest of the journal
+ * and the table, exit 0, the same table as on a roomy disk, and a journal whose every line
+ * is whole and checks (a rerun resumes all of it). */
+static void
+test_a_disk_full_for_a_moment_keeps_the_sweep(void **state)
+{
+    (void)state;
+    char *mnt = tt_tmpfs_mount(2048);
+    if (!mnt)
+        skip();
+    char *dir = tu_tempdir();
+    char *ref = strdup(tu_path(dir, "ref.csv")), *jref = strdup(tu_path(dir, "jref.txt"));
+    const char *argv[32];
+    journal_sweep_argv(argv, ref, jref, false);
+    char *err = NULL;
+    assert_int_equal(hr_run(NULL, argv, dir, &err), 0);
+    free(err);
+    char *want = tu_read(ref);
+    char *csv = strdup(tu_path(mnt, "t.csv")), *jpath = strdup(tu_path(mnt, "j.txt"));
+    char *filler = strdup(tu_path(mnt, "filler")), *ep = strdup(tu_path(dir, "run.err"));
+    journal_sweep_argv(argv, csv, jpath, false);
+    pid_t pid = spawn_stopped(argv, dir, 2);
+    assert_true(tt_fill(filler) > 0);
+    assert_int_equal(kill(pid, SIGCONT), 0);
+    /* the event: the warning on stderr (a minute is far more than the sweep needs) */
+    bool warned = false;
+    for (int waited_ms = 0; !warned && waited_ms < 600000; waited_ms += 20) {
+        char *e = tu_read(ep);
+        warned = e && strstr(e, "the disk is full, retrying in");
+        free(e);
+        if (!warned)
+            sleep_ms(20);
+    }
+    assert_true(warned);
+    char *e = tu_read(ep);
+    tu_assert_contains(e, "No space left on device");
+    free(e);
+    assert_int_equal(unlink(filler), 0);
+    assert_int_equal(hr_wait(pid), 0);
+    char *got = tu_read(csv);
+    assert_non_null(got);
+    assert_string_equal(got, want);
+    free(got);
+    char *j = tu_read(jpath);
+    assert_int_equal(journal_records_once(j), 24);
+    free(j);
+    /* every line checks: the rerun resumes the whole sweep and writes the same table */
+    assert_int_equal(unlink(csv), 0);
+    assert_int_equal(hr_run(NULL, argv, dir, &err), 0);
+    free(err);
+    got = tu_read(csv);
+    assert_string_equal(got, want);
+    free(got);
+    free(want);
+    free(ref);
+    free(jref);
+    free(csv);
+    free(jpath);
+    free(filler);
+    free(ep);
+    tu_rmdir(dir);
+    tt_tmpfs_unmount(mnt);
 }
 
 /* ---- allocations that fail ---- */
@@ -830,6 +975,8 @@ main(void)
         cmocka_unit_test(
             test_a_failing_sweep_point_is_kept_in_the_table_and_the_exit_status_says_so),
         cmocka_unit_test(test_an_interrupted_sweep_resumes_from_its_journal_to_the_same_table),
+        cmocka_unit_test(test_a_second_sweep_on_a_journal_in_use_is_refused),
+        cmocka_unit_test(test_a_disk_full_for_a_moment_keeps_the_sweep),
         cmocka_unit_test(
             test_a_solver_forced_to_fail_in_a_sweep_keeps_every_point_as_failed_in_the_table),
         cmocka_unit_test(test_each_failed_allocation_of_the_config_loader_gives_enomem),

@@ -221,6 +221,40 @@ journal_tag(const char *config, const cli_gearsys *m, bool hold_torque, char *ta
     return GR_OK;
 }
 
+/* Waiting out a full disk (issue 18: a disk full for a moment lost a whole sweep, computed
+ * and in memory). Policy: a write that fails with ENOSPC or EDQUOT is tried again after 1, 2,
+ * 4, ... s (at most 60 s apart) for up to FULL_DISK_WAIT_S in all over the run, with a
+ * warning on stderr before each wait; any other error, or the time used up, fails at once.
+ * The journal lines already written are whole either way, so a later run resumes them. */
+#define FULL_DISK_WAIT_S 600
+
+enum { OUT_JOURNAL, OUT_CSV, OUT_POINTS };
+
+typedef struct {
+    gr_sweep_journal *jr;
+    const gr_sweep *s;
+    const char *path;
+    const gr_gearsys *g;
+    int which;
+} out_job;
+
+static int
+room_for(const out_job *o, int *waited_s)
+{
+    for (int delay_s = 1;; delay_s = delay_s < 32 ? 2 * delay_s : 60) {
+        int rc = o->which == OUT_JOURNAL ? gr_sweep_journal_flush(o->jr)
+                 : o->which == OUT_CSV   ? gr_sweep_write_csv(o->s, o->path)
+                                         : write_points(o->path, o->s, o->g);
+        int e = errno;
+        if (rc == GR_OK || (e != ENOSPC && e != EDQUOT) || *waited_s + delay_s > FULL_DISK_WAIT_S)
+            return rc;
+        fprintf(stderr, "gearrig: warning: %s; the disk is full, retrying in %d s (giving up "
+                "after %d s in all)\n", gr_errmsg(), delay_s, FULL_DISK_WAIT_S);
+        sleep((unsigned)delay_s);
+        *waited_s += delay_s;
+    }
+}
+
 static int
 sweep_main(int argc, char **argv)
 {
@@ -255,6 +289,10 @@ sweep_main(int argc, char **argv)
                                "stdout: '%s'", "-");
     if (journal && strcmp(journal, "-") == 0)
         return cli_usage_error("sweep", "--journal needs a file: '%s'", journal);
+    /* The journal is an output of the run: a table written over it would lose the resume. */
+    if (journal && (cli_same_output(journal, csv) || cli_same_output(journal, points)))
+        return cli_usage_error("sweep", "--journal is an output of the run, it cannot also be "
+                               "--csv or --points: '%s'", journal);
     static const gr_sweep_dir directions[] = {GR_SWEEP_UP, GR_SWEEP_DOWN, GR_SWEEP_BOTH};
     gr_sweep_dir direction = directions[opt.direction];
     gr_gearsys_param which;
@@ -328,10 +366,17 @@ sweep_main(int argc, char **argv)
     gr_sweep s = {0};
     if (rc == GR_OK)
         rc = gr_sweep_run(&m.sys, g, &cfg, &s);
+    /* The results are in memory: a full disk now is waited out (see room_for), the journal
+     * first, so that it is whole even if the tables cannot be written. */
+    int jrc = GR_OK;
+    char jmsg[1024] = "";
+    int waited_s = 0;
     if (jr) {
-        int jrc = gr_sweep_journal_close(jr);
-        if (rc == GR_OK)
-            rc = jrc;
+        if (rc == GR_OK && gr_sweep_journal_pending(jr))
+            room_for(&(out_job){.jr = jr}, &waited_s);
+        jrc = gr_sweep_journal_close(jr);
+        if (jrc != GR_OK)
+            snprintf(jmsg, sizeof jmsg, "%s", gr_errmsg());
     }
     /* With MPI every rank holds the whole sweep: rank 0 alone writes. */
     bool writer = gr_sweep_mpi_rank() == 0;
@@ -340,9 +385,12 @@ sweep_main(int argc, char **argv)
         json = false;
     }
     if (rc == GR_OK && csv)
-        rc = gr_sweep_write_csv(&s, csv);
+        rc = room_for(&(out_job){.s = &s, .path = csv, .which = OUT_CSV}, &waited_s);
     if (rc == GR_OK && points)
-        rc = write_points(points, &s, g);
+        rc = room_for(&(out_job){.s = &s, .path = points, .g = g, .which = OUT_POINTS},
+                      &waited_s);
+    if (rc == GR_OK && jrc != GR_OK)
+        rc = gr_error(jrc, "%s", jmsg); /* the tables are written; the journal is not whole */
     if (rc == GR_OK && json) {
         gr_json *root = gr_json_object();
         gr_json_add_string(root, "design", m.gs.name);

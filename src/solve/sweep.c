@@ -1151,7 +1151,7 @@ journal_parse(const gr_sweep_journal *jr, const char *line, gr_sweep_point *pt, 
         pt->lyap.se_per_period = next_double(&c);
         pt->lyap.intervals = next_long(&c);
         pt->lyap.span = next_double(&c);
-        if (!c.ok || motion < 0 || motion == GR_MOTION_FAILED || motion > 16)
+        if (!c.ok || motion < 0 || motion >= GR_MOTION_FAILED)
             return false;
     }
     if (!parse_samples(jr, &c, pt, *whole))
@@ -1383,8 +1383,6 @@ gr_sweep_journal_open(const char *path, const gr_system *sys, gr_sweep_cfg *cfg)
     jr->have = calloc(2 * steps, sizeof *jr->have);
     jr->part = calloc(2 * steps, sizeof *jr->part);
     jr->have_part = calloc(2 * steps, sizeof *jr->have_part);
-    const char *stop = getenv("GEARRIG_JOURNAL_STOP_AFTER");
-    jr->stop_after = stop ? strtol(stop, NULL, 10) : 0;
     linebuf header = {0};
     lb_printf(&header, "%s", body);
     lb_seal(&header);
@@ -1444,7 +1442,10 @@ gr_sweep_journal_open(const char *path, const gr_system *sys, gr_sweep_cfg *cfg)
             (void)0; /* a cut header is started afresh by the next run */
         goto out;
     }
-    jr->written = 0; /* the header is not counted by GEARRIG_JOURNAL_STOP_AFTER */
+    /* Records only count for GEARRIG_JOURNAL_STOP_AFTER, so it is read after the header. */
+    const char *stop = getenv("GEARRIG_JOURNAL_STOP_AFTER");
+    jr->stop_after = stop ? strtol(stop, NULL, 10) : 0;
+    jr->written = 0;
     cfg->on_point = journal_write;
     cfg->on_chain = journal_chain;
     cfg->on_point_ctx = jr;
