@@ -5,10 +5,12 @@
  * CLONE_NEWNS, with / made private so that nothing leaks to the rest of the machine), then
  * mounts a tmpfs of the given size on a fresh folder. Programs the test starts inherit the
  * namespace and see the same small disk; when the test process exits the namespace and the
- * tmpfs go with it, even after a crash. It needs CAP_SYS_ADMIN (root): without it the function
- * returns NULL and the test calls skip(), which cmocka counts as skipped ("[  SKIPPED ]") and
- * mk/run-tests.sh adds to its closing line. The namespace is entered once per process; later
- * calls only mount another tmpfs.
+ * tmpfs go with it, even after a crash. unshare refuses a process that has started threads
+ * (an in-process sweep starts OpenMP's): the tmpfs is then mounted where the test runs and
+ * tt_tmpfs_unmount takes it away (a crash in between leaves it mounted). It needs
+ * CAP_SYS_ADMIN (root): without it the function returns NULL and the test calls skip(), which
+ * cmocka counts as skipped ("[  SKIPPED ]") and mk/run-tests.sh adds to its closing line. The
+ * namespace is entered once per process; later calls only mount another tmpfs.
  *
  * tt_fill() fills what is left of the disk with one file, so that the next write fails with
  * ENOSPC; removing that file frees the disk again.
@@ -36,13 +38,9 @@ static inline char *
 tt_tmpfs_mount(long size_kib)
 {
     static int in_namespace;
-    if (!in_namespace) {
-        if (unshare(CLONE_NEWNS) != 0)
-            return NULL;
-        if (mount("none", "/", NULL, MS_REC | MS_PRIVATE, NULL) != 0)
-            return NULL;
+    if (!in_namespace && unshare(CLONE_NEWNS) == 0
+        && mount("none", "/", NULL, MS_REC | MS_PRIVATE, NULL) == 0)
         in_namespace = 1;
-    }
     char *d = strdup("/tmp/gearrig-tmpfs.XXXXXX");
     if (!d || !mkdtemp(d)) {
         free(d);

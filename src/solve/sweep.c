@@ -990,13 +990,13 @@ write_pending(gr_sweep_journal *jr)
 static void
 journal_emit(gr_sweep_journal *jr, linebuf *b)
 {
+    lb_seal(b);
     if (b->oom) {
         free(b->s);
         jr->lost = true;
         return;
     }
-    lb_seal(b);
-    if (write_pending(jr) == GR_OK && !b->oom && write_whole(jr, b->s) == GR_OK) {
+    if (write_pending(jr) == GR_OK && write_whole(jr, b->s) == GR_OK) {
         free(b->s);
         return;
     }
