@@ -775,9 +775,10 @@ gr_sweep_write_points_csv(const gr_sweep *s, const char *path)
  * Each line is formatted in memory and written whole with pwrite at the end of the last whole
  * line (so a line can never fuse with the next one); a write that fails (a full disk) is
  * truncated back, and the line stays in memory and is tried again before the next line and by
- * gr_sweep_journal_flush. The file is opened once, locked (fcntl F_SETLK, whole file) for the
- * run so that a second sweep on it is refused, and read through the same descriptor: closing
- * any descriptor of the file would drop a POSIX lock. It is appended to in place, not through
+ * gr_sweep_journal_flush. The file is opened once and locked whole for the run (an open file
+ * description lock where the kernel has one, else a POSIX record lock), so that a second
+ * sweep on it is refused, and read through the same descriptor: closing any descriptor of the
+ * file would drop a POSIX record lock. It is appended to in place, not through
  * gr_outfile: it is a log that must survive an interruption, not an output that appears
  * whole; gr_outfile_claim makes it an output of the run all the same, so no other output of
  * the run (a --csv of the same name) can replace it.
