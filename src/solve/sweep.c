@@ -982,7 +982,8 @@ write_pending(gr_sweep_journal *jr)
     size_t k = 0;
     while (k < jr->npending && write_whole(jr, jr->pending[k]) == GR_OK)
         free(jr->pending[k++]);
-    memmove(jr->pending, jr->pending + k, (jr->npending - k) * sizeof *jr->pending);
+    if (k) /* (pending is NULL until a line has had to wait) */
+        memmove(jr->pending, jr->pending + k, (jr->npending - k) * sizeof *jr->pending);
     jr->npending -= k;
     return jr->npending ? GR_EIO : GR_OK;
 }
