@@ -6,7 +6,8 @@
 # subcommand's --help as printed, then mk/gearrig.h2m (ENVIRONMENT, FILES, DEFAULT
 # INPUTS) with @PKGDATADIR@ filled in. help2man takes its SYNOPSIS from a "Usage:" line;
 # gearrig prints "usage:" (tested as such), so help2man runs a wrapper that capitalises
-# it (and gives the second usage line the "or:" help2man knows). GEARRIG_DATADIR is unset, so that the page names the compiled-in data dir.
+# it (and gives the second usage line the "or:" help2man knows). GEARRIG_DATADIR is unset,
+# so that the page names the compiled-in data dir.
 set -eu
 prog=$1; pkgdatadir=$2; out=$3
 here=$(dirname "$0")
