@@ -87,7 +87,7 @@ CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 DEPS_OK  := $(BUILD)/deps.ok
 DEPS_INSTALL_OK := $(BUILD)/deps-install.ok
-INST     := $(BUILD)/install
+INST     ?= $(BUILD)/install
 INST_FILES := $(addprefix $(INST)/,gearrig libgearrig.a gearrig.pc gearrig.1 gearrig.bash)
 
 ifneq ($(filter 1,$(SAN) $(MPI)),)

@@ -53,13 +53,16 @@ sh(char **out, const char *fmt, ...)
 }
 
 /* make TARGET with the variables of the build under test, outside the make that runs the
- * tests (its MAKEFLAGS would hand over a job server this process does not hold). */
+ * tests (its MAKEFLAGS would hand over a job server this process does not hold). The
+ * installed copy is linked in this test's own folder (INST), not in $(BUILD)/install: two
+ * `make check` of one tree at once (make check-stress) would otherwise link it together. */
 static int
 make(char **out, const char *target, const char *vars)
 {
     const char *build = getenv("GEARRIG_MAKE_VARS");
-    return sh(out, "cd '%s' && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s %s %s %s", root,
-              build ? build : "", target, vars);
+    return sh(out,
+              "cd '%s' && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s %s INST='%s/inst' %s %s",
+              root, build ? build : "", tmp, target, vars);
 }
 
 static int
