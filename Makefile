@@ -21,6 +21,8 @@
 #   make uninstall  remove exactly the files that list names (same PREFIX and DESTDIR)
 #   make format     clang-format -i over src, include, tests and examples
 #   make format-check  the same as a dry run: non-zero when a file differs from .clang-format
+#   make same-bytes REV=R  every command's outputs of revision R against the current tree's,
+#                   byte for byte (mk/same-bytes.sh): for moves that must change no output
 # WERROR=1 turns warnings into errors (CI does this).
 #
 # The program built here reads its default inputs from the source tree (its compiled-in
@@ -99,7 +101,7 @@ LIBA     := libgearrig.a
 endif
 
 .PHONY: all deps check asan test-run report claims bench install uninstall clean rigdata fuzz \
-        format format-check FORCE check-stress tests
+        format format-check FORCE check-stress tests same-bytes
 # Keep the test objects: they are intermediates of a chained rule, which make would delete.
 .SECONDARY: $(TEST_BIN:=.o)
 all: $(LIBA) $(PROG)
@@ -176,6 +178,10 @@ rigdata: all
 
 bench: all
 	@sh mk/bench.sh
+
+same-bytes:
+	@test -n "$(REV)" || { echo 'usage: make same-bytes REV=<git revision>' >&2; exit 2; }
+	@sh mk/same-bytes.sh $(REV)
 
 # The parsers fuzzed (tests/fuzz/README.md): the library built again with clang's coverage and
 # sanitizers in $(BUILD)/fuzz, then each target run FUZZ_SECONDS from its seed corpus.

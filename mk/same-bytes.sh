@@ -1,83 +1,157 @@
 #!/bin/sh
-# mk/same-bytes.sh: the outputs of two gearrig builds on the same inputs, compared byte for byte.
+# mk/same-bytes.sh: do two builds give the same bytes? For moves of code that must change
+# no output (issue 16).
 #
-#   mk/same-bytes.sh OLD_GEARRIG NEW_GEARRIG [SUMMARY.json]
+# Usage: mk/same-bytes.sh REV                         (make same-bytes REV=...)
+#        mk/same-bytes.sh OLD_GEARRIG NEW_GEARRIG        two programs already built
 #
-# Runs each build from the repository root over the configs and rigdata (text, --json and
-# --csv of geometry, stiffness, friction, analyze, compare, a small sweep and orbit, claims on
-# SUMMARY.json when given, every --help, a few usage errors with their status) into a folder
-# of its own, and prints the diff of the two folders: empty when a change moved code without
-# changing what it prints. A refactoring commit is checked with it; an intended change (a new
-# key) shows as exactly that diff.
+# Builds git revision REV in a temporary worktree and the current tree (as it is, edits
+# included), then runs every command of both programs on the same fixed inputs of the
+# current tree: geometry, stiffness, friction, simulate, analyze, compare, a short sweep,
+# orbit, the report of the default session and claims on its summary, in text, --json and
+# --csv where they have them. Every output (stdout, stderr, exit status, each file written:
+# the report's summary.json, index.html with its embedded figures, CSVs, PNG and SVG) is
+# compared byte for byte and each one that differs is named. Both programs run from the
+# current tree's root with outputs under one temporary path, so that the paths recorded in
+# the outputs agree. Exit 0 when everything agrees, 1 when something differs, 2 on misuse.
+#
+# Masked before comparing, because they measure the machine, not the program: the wall
+# time on the `solver:` line of simulate's text output. Nothing else is masked; the figures
+# embed no time (checked: two runs of one build give the same PNG and SVG bytes).
+# SAME_BYTES_SKIP_REPORT=1 leaves out the report and claims (about a minute each build).
 set -u
-old=$1 new=$2 summary=${3:-}
-work=$(mktemp -d "${TMPDIR:-/tmp}/gearrig-same.XXXXXX")
-trap 'rm -rf "$work"' EXIT INT TERM
+[ $# -eq 1 ] || [ $# -eq 2 ] || { echo "usage: mk/same-bytes.sh REV | OLD_GEARRIG NEW_GEARRIG" >&2; exit 2; }
+root=$(git rev-parse --show-toplevel) || exit 2
+if [ $# -eq 2 ]; then
+    [ -x "$1" ] && [ -x "$2" ] || { echo "same-bytes: not programs: '$1' '$2'" >&2; exit 2; }
+    old_prog=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+    new_prog=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
+    rev=$1
+fi
+cd "$root" || exit 2
+[ $# -eq 2 ] || git rev-parse --verify -q "$1^{commit}" >/dev/null \
+    || { echo "same-bytes: no such revision: '$1'" >&2; exit 2; }
+rev=${rev:-$1}
 
-run_all() {
-    g=$1 out=$2
-    mkdir -p "$out"
-    n=0
-    # one case: its stdout, stderr and status, under a numbered name
-    c() {
-        n=$((n + 1))
-        "$g" "$@" >"$out/$n.out" 2>"$out/$n.err"
-        echo "$? $*" >"$out/$n.status"
-    }
-    for cmd in geometry stiffness friction analyze compare claims sweep orbit simulate report; do
-        c "$cmd" --help
-    done
-    for cfg in configs/gmbp.ini configs/osg.ini; do
-        c geometry "$cfg"
-        c geometry --json "$cfg"
-        c geometry --csv "$out/geometry-$n.csv" "$cfg"
-        c stiffness "$cfg"
-        c stiffness --json "$cfg"
-        c stiffness --samples 64 --csv - "$cfg"
-        c friction "$cfg"
-        c friction --json --model all "$cfg"
-        c friction --points 9 --csv - "$cfg"
-        c sweep "$cfg" --param speed --from 1 --to 1.5 --steps 2 --transient-periods 20 \
-            --sample-periods 32 --json
-        c sweep "$cfg" --param damping --from 0.05 --to 0.07 --steps 2 --transient-periods 20 \
-            --sample-periods 32 --csv -
-        mkdir -p "$out/orbit-$n"
-        c orbit "$cfg" --param speed --value 1.2 --transient-periods 20 --periods 32 \
-            --per-period 16 -o "$out/orbit-$n" --json
-    done
-    c geometry configs/gmbp.ini configs/osg.ini
-    c geometry --schema
-    for rec in rigdata/*.ini; do
-        c analyze "$rec"
-        c analyze --json "$rec"
-        c analyze --json --denoise --orders 3 "$rec"
-        c analyze --csv - --scaling rms --lines 400 "$rec"
-    done
-    c analyze --schema
-    c compare rigdata/gmbp-1.ini rigdata/osg-1.ini
-    c compare --json rigdata/gmbp-1.ini rigdata/gmbp-2.ini
-    if [ -n "$summary" ]; then
-        c claims --summary "$summary"
-        c claims --json --summary "$summary"
-    fi
-    # usage errors: status and message
-    c analyze rigdata/gmbp-1.ini --orders 0
-    c analyze rigdata/gmbp-1.ini --frobnicate
-    c stiffness --samples 3 configs/osg.ini
-    c friction --model nonsense configs/osg.ini
-    c sweep configs/gmbp.ini --param speed --from 1 --to 2 --steps 0
-    c geometry --json --csv - configs/gmbp.ini
-    # the CSV files written beside
-    for f in "$out"/*.csv; do [ -e "$f" ] && mv "$f" "$out/$(basename "$f").file"; done
-    return 0
+work=$(mktemp -d "${TMPDIR:-/tmp}/gearrig-same.XXXXXX") || exit 2
+cleanup() {
+    git worktree remove --force "$work/tree" >/dev/null 2>&1
+    rm -rf "$work"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM HUP
+
+if [ -n "${old_prog:-}" ]; then
+    cp "$old_prog" "$work/gearrig-old" && cp "$new_prog" "$work/gearrig-new" || exit 2
+else
+    echo "same-bytes: building $rev in $work/tree"
+    git worktree add --detach "$work/tree" "$rev" >/dev/null 2>&1 || { echo "same-bytes: cannot check out '$rev'" >&2; exit 2; }
+    make -C "$work/tree" -j2 BUILD="$work/tree/build" gearrig >"$work/build-old.log" 2>&1 \
+        || { tail -20 "$work/build-old.log"; echo "same-bytes: $rev does not build" >&2; exit 2; }
+    echo "same-bytes: building the current tree"
+    make -j2 gearrig >"$work/build-new.log" 2>&1 \
+        || { tail -20 "$work/build-new.log"; echo "same-bytes: the current tree does not build" >&2; exit 2; }
+    cp "$work/tree/gearrig" "$work/gearrig-old" && cp gearrig "$work/gearrig-new" || exit 2
+fi
+
+# run PROG NAME ARGS...: one case, its outputs under $run (the same path for both programs).
+run=$work/run
+case_n=0
+run_case() {
+    prog=$1 side=$2 name=$3
+    shift 3
+    d=$work/$side/$name
+    mkdir -p "$d"
+    "$prog" "$@" >"$d/stdout" 2>"$d/stderr"
+    echo $? >"$d/status"
 }
 
-run_all "$old" "$work/old"
-run_all "$new" "$work/new"
-# Paths of the two folders differ: name them alike before comparing.
-for side in old new; do
-    find "$work/$side" -type f | while read -r f; do
-        sed -i "s#$work/$side#OUT#g" "$f" 2>/dev/null || true
+# all_cases PROG SIDE: every case, in order; file outputs go to $run, then to SIDE/files.
+all_cases() {
+    p=$1 s=$2
+    rm -rf "$run"
+    mkdir -p "$run/sim" "$run/orbit"
+    for c in configs/gmbp.ini configs/osg.ini; do
+        b=$(basename "$c" .ini)
+        run_case "$p" "$s" geometry-$b geometry "$c"
+        run_case "$p" "$s" geometry-$b-json geometry --json "$c"
+        run_case "$p" "$s" stiffness-$b stiffness --samples 200 "$c"
+        run_case "$p" "$s" stiffness-$b-json stiffness --samples 200 --json "$c"
+        run_case "$p" "$s" friction-$b friction --points 51 "$c"
+        run_case "$p" "$s" friction-$b-json friction --points 51 --json --condition 1 "$c"
     done
+    for cmd in geometry stiffness friction analyze compare claims sweep orbit simulate report; do
+        run_case "$p" "$s" help-$cmd "$cmd" --help
+    done
+    for rec in rigdata/*.ini; do
+        b=$(basename "$rec" .ini)
+        run_case "$p" "$s" analyze-rms-$b analyze --csv - --scaling rms --lines 400 "$rec"
+    done
+    # usage errors: status and message
+    run_case "$p" "$s" usage-orders analyze rigdata/gmbp-1.ini --orders 0
+    run_case "$p" "$s" usage-unknown analyze rigdata/gmbp-1.ini --frobnicate
+    run_case "$p" "$s" usage-samples stiffness --samples 3 configs/osg.ini
+    run_case "$p" "$s" usage-model friction --model nonsense configs/osg.ini
+    run_case "$p" "$s" usage-steps sweep configs/gmbp.ini --param speed --from 1 --to 2 --steps 0
+    run_case "$p" "$s" usage-csv geometry --json --csv - configs/gmbp.ini
+    run_case "$p" "$s" geometry-both-csv geometry --csv "$run/geometry.csv" configs/gmbp.ini configs/osg.ini
+    run_case "$p" "$s" geometry-schema geometry --schema
+    run_case "$p" "$s" stiffness-csv stiffness --samples 200 --csv - configs/gmbp.ini
+    run_case "$p" "$s" friction-csv friction --points 51 --csv "$run/friction.csv" configs/osg.ini
+    run_case "$p" "$s" simulate simulate configs/gmbp.ini --condition 1 -o "$run/sim"
+    sed -i 's/, [0-9.]* s$/, <wall time> s/' "$work/$s/simulate/stdout"
+    run_case "$p" "$s" simulate-json-csv simulate configs/osg.ini --condition 2 -o "$run/sim" \
+        --json --csv "$run/sim/osg-2.csv"
+    run_case "$p" "$s" simulate-rig simulate configs/osg.ini --condition 1 --rig -o "$run/sim"
+    sed -i 's/, [0-9.]* s$/, <wall time> s/' "$work/$s/simulate-rig/stdout"
+    run_case "$p" "$s" analyze analyze rigdata/gmbp-1.ini
+    run_case "$p" "$s" analyze-json analyze --denoise --json rigdata/osg-2.ini
+    run_case "$p" "$s" analyze-csv analyze --csv "$run/analyze.csv" "$run/sim/gmbp-1.ini"
+    run_case "$p" "$s" analyze-example analyze --json rigdata/spectraquest/h30hz90-head16384.ini
+    run_case "$p" "$s" compare compare "$run/sim/gmbp-1.ini" rigdata/gmbp-1.ini
+    run_case "$p" "$s" compare-json compare --json "$run/sim/osg-1.ini" rigdata/osg-1.ini
+    run_case "$p" "$s" sweep sweep configs/gmbp.ini --param speed --from 1.2 --to 1.6 --steps 3 \
+        --transient-periods 50 --sample-periods 40
+    run_case "$p" "$s" sweep-json sweep configs/osg.ini --param backlash --from 0.5 --to 1.5 \
+        --steps 3 --transient-periods 50 --sample-periods 40 --lyapunov --lyapunov-periods 40 --json
+    run_case "$p" "$s" sweep-csv sweep configs/gmbp.ini --param damping --from 0.05 --to 0.1 \
+        --steps 2 --transient-periods 40 --sample-periods 32 --csv "$run/sweep.csv" \
+        --points "$run/points.csv" --direction both
+    run_case "$p" "$s" orbit orbit configs/gmbp.ini --param speed --value 1.4 \
+        --transient-periods 50 --periods 32 --per-period 16 -o "$run/orbit"
+    run_case "$p" "$s" orbit-json orbit configs/osg.ini --param backlash --value 1.2 \
+        --transient-periods 50 --periods 32 --per-period 16 -o "$run/orbit" --json
+    if [ "${SAME_BYTES_SKIP_REPORT:-0}" != 1 ]; then
+        run_case "$p" "$s" report report -o "$run/report"
+        run_case "$p" "$s" report-json report configs/cl100.ini -o "$run/report" --json
+        run_case "$p" "$s" claims claims configs/claims.ini --summary "$run/report/summary.json"
+        run_case "$p" "$s" claims-json claims --json --summary "$run/report/summary.json"
+    fi
+    mv "$run" "$work/$s/files"
+}
+
+echo "same-bytes: running $rev"
+all_cases "$work/gearrig-old" old
+echo "same-bytes: running the current tree"
+all_cases "$work/gearrig-new" new
+
+# Compare: every file of either side, by its path under the side.
+differ=0 same=0
+list=$( (cd "$work/old" && find . -type f; cd "$work/new" && find . -type f) | sort -u)
+for f in $list; do
+    if [ ! -f "$work/old/$f" ]; then
+        echo "only in the current tree: $f"; differ=$((differ + 1))
+    elif [ ! -f "$work/new/$f" ]; then
+        echo "only in $rev: $f"; differ=$((differ + 1))
+    elif cmp -s "$work/old/$f" "$work/new/$f"; then
+        same=$((same + 1))
+    else
+        echo "differs: $f"; differ=$((differ + 1))
+        case $f in
+        *.png|*.wav) ;;
+        *) diff "$work/old/$f" "$work/new/$f" | head -6 | sed 's/^/    /' ;;
+        esac
+    fi
 done
-diff -r "$work/old" "$work/new"
+echo "same-bytes: $same outputs the same, $differ differ ($rev against the current tree)"
+[ "$differ" -eq 0 ]
