@@ -81,7 +81,8 @@ LIBS_PRIVATE := $(filter-out pc:%,$(BUILD_DEPS)) -lm $(GR_LDFLAGS)
 LIBS      := $(shell pkg-config --libs $(PC_BUILD) 2>/dev/null) $(filter-out pc:%,$(BUILD_DEPS)) -lm
 TEST_LIBS := $(shell pkg-config --libs $(PC_TEST) 2>/dev/null) $(filter-out pc:%,$(TEST_DEPS))
 
-LIB_SRC  := $(sort $(wildcard src/base/*.c src/model/*.c src/solve/*.c src/signal/*.c src/report/*.c))
+LIB_SRC  := $(sort $(wildcard src/base/*.c src/model/*.c src/solve/*.c src/signal/*.c \
+                src/vsensor/*.c src/report/*.c))
 CLI_SRC  := $(sort $(wildcard src/cli/*.c))
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)

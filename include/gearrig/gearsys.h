@@ -18,6 +18,7 @@
 #define GEARRIG_GEARSYS_H
 
 #include "gearrig/dynamics.h"
+#include "gearrig/gearset.h"
 #include "gearrig/poincare.h"
 
 typedef enum {
@@ -68,5 +69,30 @@ int gr_gearsys_poincare_dte(const gr_gearsys *base, double param, const gr_poinc
 
 /* The static equilibrium in dimensionless states (a start for the first point). */
 void gr_gearsys_start(const gr_gearsys *g, double *ybar);
+
+/* ---- a gear config as a swept system (gearsys_model.c), for sweeps, orbits, reports ----
+ * The integrator settings Poincare classification needs. Measured on both designs at
+ * Table 4, Omega 0.5-2.5 in 9 points (constant torque): at rtol 1e-7 every point read
+ * quasi-periodic (return distances 1.5-6 times the same-point tolerance: solver noise); at
+ * 1e-8 one period-1 orbit read period-2 (residuals up to 0.96); at 1e-9 all period-1 with
+ * residuals below 0.31, in 0.25 s a point (1e-10: 1.3 s, residuals below 0.3). */
+extern const gr_ode_cfg gr_gearsys_ode;
+
+/* The config, its model, the system, at the [operating] point (Table 4). */
+typedef struct {
+    gr_gearset gs;
+    gr_dyn_params p;
+    gr_mesh *mesh;
+    gr_gearsys g;
+    gr_system sys;
+} gr_gearsys_model;
+
+/* Load config and build the swept system of parameter which. hold_power: keep [operating]
+ * power_kW and let the torque follow the speed (Tables 4-7 give a power); else keep the
+ * [operating] torque. omega: the base Omega (NaN: from [operating] speed_rpm). Close with
+ * gr_gearsys_model_close, also after a failure. */
+int gr_gearsys_model_open(const char *config, gr_gearsys_param which, double omega,
+                          bool hold_power, gr_gearsys_model *out);
+void gr_gearsys_model_close(gr_gearsys_model *m);
 
 #endif

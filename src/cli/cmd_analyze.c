@@ -14,6 +14,8 @@
 #include "cli.h"
 #include "options.h"
 
+#include "gearrig/vsensor.h"
+
 #include "gearrig/alloc.h"
 #include "gearrig/analysis.h"
 #include "gearrig/denoise.h"
@@ -375,7 +377,7 @@ analyze(const char *sidecar, const options *o)
     }
     if ((rc = gr_recording_open(sidecar, rec)) != GR_OK)
         goto out;
-    if ((rc = cli_recording_speed(rec, &r.teeth, &r.rpm)) != GR_OK)
+    if ((rc = gr_vsensor_recording_speed(rec, &r.teeth, &r.rpm)) != GR_OK)
         goto out;
     r.rec = rec;
     r.o = o;

@@ -13,6 +13,8 @@
 #include "cli.h"
 #include "options.h"
 
+#include "gearrig/vsensor.h"
+
 #include "gearrig/analysis.h"
 #include "gearrig/compare.h"
 #include "gearrig/error.h"
@@ -69,7 +71,7 @@ open_side(const char *path, side *s)
     int teeth;
     double rpm;
     if (rc == GR_OK)
-        rc = cli_recording_speed(&s->rec, &teeth, &rpm);
+        rc = gr_vsensor_recording_speed(&s->rec, &teeth, &rpm);
     if (rc != GR_OK)
         return rc;
     if (teeth <= 0 || !(rpm > 0.0))

@@ -96,7 +96,7 @@ orbit_free(orbit *o)
 #define PSTRIDE (2 + GR_DYN_NSTATE)
 
 static int
-run(cli_gearsys *m, long transient, long periods, long per, orbit *o)
+run(gr_gearsys_model *m, long transient, long periods, long per, orbit *o)
 {
     double y[GR_DYN_NSTATE];
     gr_gearsys_start(&m->g, y);
@@ -133,7 +133,7 @@ run(cli_gearsys *m, long transient, long periods, long per, orbit *o)
 }
 
 static int
-write_csvs(const char *dir, const cli_gearsys *m, const orbit *o, const double *spec,
+write_csvs(const char *dir, const gr_gearsys_model *m, const orbit *o, const double *spec,
            size_t nbins, double d_order)
 {
     char path[4096];
@@ -265,15 +265,15 @@ cmd_orbit(int argc, char **argv)
         gr_error(GR_EIO, "output is not a folder: '%s'", dir);
         return cli_fail();
     }
-    cli_gearsys m;
-    if (cli_gearsys_open(argv[first], which, NAN, !hold_torque, &m) != GR_OK)
+    gr_gearsys_model m;
+    if (gr_gearsys_model_open(argv[first], which, NAN, !hold_torque, &m) != GR_OK)
         return cli_fail();
     if (!isnan(omega) && gr_gearsys_set(&m.g, GR_GEARSYS_SPEED, omega) != GR_OK) {
-        cli_gearsys_close(&m);
+        gr_gearsys_model_close(&m);
         return cli_usage_error("orbit", "--omega: %s", gr_errmsg());
     }
     if (gr_gearsys_set(&m.g, which, value) != GR_OK) {
-        cli_gearsys_close(&m);
+        gr_gearsys_model_close(&m);
         return cli_usage_error("orbit", "--value: %s", gr_errmsg());
     }
     int rc = GR_OK;
@@ -378,6 +378,6 @@ cmd_orbit(int argc, char **argv)
     free(spec);
     free(order);
     orbit_free(&o);
-    cli_gearsys_close(&m);
+    gr_gearsys_model_close(&m);
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

@@ -19,6 +19,8 @@
 
 #include "cli.h"
 
+#include "gearrig/vsensor.h"
+
 #include "gearrig/analysis.h"
 #include "gearrig/claims.h"
 #include "gearrig/compare.h"
@@ -144,7 +146,7 @@ typedef struct {
     int gear_line, condition_line, test_line; /* of those keys in the session file */
     gr_gearset gs;
     char hash[17];
-    cli_sim_run sim;
+    gr_vsensor_run sim;
     gr_recording rec_sim, rec_test;
     gr_analysis *an_sim, *an_test;
     gr_comparison cmp;
@@ -287,8 +289,8 @@ sweep_run_free(sweep_run *r)
 static int
 run_sweep(const sweeps *w, sweep_def *d, size_t di, char *name, size_t name_n)
 {
-    cli_gearsys m;
-    int rc = cli_gearsys_open(w->gear[di], (gr_gearsys_param)d->param, d->omega, true, &m);
+    gr_gearsys_model m;
+    int rc = gr_gearsys_model_open(w->gear[di], (gr_gearsys_param)d->param, d->omega, true, &m);
     if (rc != GR_OK)
         return rc;
     snprintf(name, name_n, "%s", m.gs.name);
@@ -339,7 +341,7 @@ run_sweep(const sweeps *w, sweep_def *d, size_t di, char *name, size_t name_n)
     }
     r->n = n;
     gr_sweep_free(&s);
-    cli_gearsys_close(&m);
+    gr_gearsys_model_close(&m);
     return rc;
 }
 
@@ -464,7 +466,7 @@ run_example(example *e, const char *dir, size_t index)
     int teeth = 0;
     double rpm = 0.0;
     if (rc == GR_OK)
-        rc = cli_recording_speed(&e->rec, &teeth, &rpm);
+        rc = gr_vsensor_recording_speed(&e->rec, &teeth, &rpm);
     if (rc == GR_OK && (teeth <= 0 || !(rpm > 0.0)))
         rc = gr_error(GR_EINVAL, "%s: no mesh frequency (pinion_teeth and speed_rpm): '%s'",
                       e->path, "[recording]");
@@ -580,7 +582,7 @@ prepare_setup(setup *s, const char *session_path)
     int teeth = 0;
     double rpm = 0.0;
     if (rc == GR_OK)
-        rc = cli_recording_speed(&s->rec_test, &teeth, &rpm);
+        rc = gr_vsensor_recording_speed(&s->rec_test, &teeth, &rpm);
     if (rc == GR_OK) {
         double speed = gr_gearset_condition(&s->gs, s->condition)->speed_rpm;
         s->mesh_hz = s->gs.spec.pinion.teeth * speed / 60.0;
@@ -597,13 +599,13 @@ prepare_setup(setup *s, const char *session_path)
 static int
 run_setup(setup *s, const char *simdir)
 {
-    cli_sim_options o = {.config = s->gear, .outdir = simdir};
+    gr_vsensor_cfg o = {.config = s->gear, .outdir = simdir};
     memcpy(o.hash, s->hash, sizeof o.hash);
     snprintf(o.command, sizeof o.command, "gearrig report (simulate %s --condition %s)",
              s->gear, s->condition);
-    int rc = cli_simulate_condition(&s->gs, &o, s->condition, &s->sim);
+    int rc = gr_vsensor_simulate(&s->gs, &o, s->condition, &s->sim);
     if (rc == GR_OK)
-        rc = gr_recording_open(s->sim.ini, &s->rec_sim);
+        s->rec_sim = s->sim.rec;
     if (rc == GR_OK)
         rc = analyse(&s->rec_sim, s->mesh_hz, s->mesh_hz / s->gs.spec.pinion.teeth, &s->an_sim);
     if (rc == GR_OK)
@@ -1575,7 +1577,7 @@ cmd_report(int argc, char **argv)
         free(ss->sw);
     }
     for (size_t i = 0; i < ss->n; i++) {
-        cli_sim_run_free(&ss->s[i].sim);
+        gr_vsensor_run_free(&ss->s[i].sim);
         gr_analysis_free(ss->s[i].an_sim);
         gr_analysis_free(ss->s[i].an_test);
     }

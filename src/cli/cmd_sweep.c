@@ -206,7 +206,7 @@ show_progress(size_t done, size_t total, void *ctx)
 /* What decides the numbers beyond the sweep's settings, for the journal's first line: the
  * config's bytes (FNV-1a), the load held (power or torque) and the base point. */
 static int
-journal_tag(const char *config, const cli_gearsys *m, bool hold_torque, char *tag, size_t cap)
+journal_tag(const char *config, const gr_gearsys_model *m, bool hold_torque, char *tag, size_t cap)
 {
     char hex[17];
     if (gr_hash_file(config, hex) != GR_OK)
@@ -306,12 +306,12 @@ sweep_main(int argc, char **argv)
     if (cli_check_output_file(csv) != GR_OK || cli_check_output_file(points) != GR_OK
         || cli_check_output_file(journal) != GR_OK)
         return cli_fail();
-    cli_gearsys m;
-    if (cli_gearsys_open(config, which, NAN, !hold_torque, &m) != GR_OK)
+    gr_gearsys_model m;
+    if (gr_gearsys_model_open(config, which, NAN, !hold_torque, &m) != GR_OK)
         return cli_fail();
     gr_gearsys *g = &m.g;
     if (!isnan(omega) && gr_gearsys_set(g, GR_GEARSYS_SPEED, omega) != GR_OK) {
-        cli_gearsys_close(&m);
+        gr_gearsys_model_close(&m);
         return cli_usage_error("sweep", "--omega: %s", gr_errmsg());
     }
     int rc = GR_OK;
@@ -334,13 +334,13 @@ sweep_main(int argc, char **argv)
             snprintf(first_error, sizeof first_error, "%s", gr_errmsg());
     }
     if (!any) {
-        cli_gearsys_close(&m);
+        gr_gearsys_model_close(&m);
         return cli_usage_error("sweep", "no value from --from to --to lies in the range of %s "
                                "(%s): '%g'", param, first_error, from);
     }
     char tag[1024];
     if (journal && journal_tag(config, &m, hold_torque, tag, sizeof tag) != GR_OK) {
-        cli_gearsys_close(&m);
+        gr_gearsys_model_close(&m);
         return cli_fail();
     }
     cfg.journal_tag = journal ? tag : NULL;
@@ -491,7 +491,7 @@ sweep_main(int argc, char **argv)
                 "--transient-periods: '%s'\n", contracting, s.count, param, first_c->param,
                 first_c->lyap.per_period, GR_PERIOD_MAX_DEFAULT, config);
     gr_sweep_free(&s);
-    cli_gearsys_close(&m);
+    gr_gearsys_model_close(&m);
     return status;
 }
 

@@ -1,18 +1,17 @@
-/* src/cli/recording_cli.c: what the commands that read recordings share.
+/* src/vsensor/recording_speed.c: the pinion's teeth and speed of a recording (vsensor.h).
  *
  * The signal layer knows no gear models, so a sidecar's `gear` and `condition` are turned
  * into the pinion's teeth and speed here, in the layer that knows both.
  */
-#include "cli.h"
+#include "gearrig/vsensor.h"
 
 #include "gearrig/alloc.h"
 #include "gearrig/error.h"
-#include "gearrig/gearset.h"
 
 #include <stdlib.h>
 
 int
-cli_recording_speed(const gr_recording *rec, int *teeth, double *rpm)
+gr_vsensor_recording_speed(const gr_recording *rec, int *teeth, double *rpm)
 {
     if (!rec->gear[0]) {
         *teeth = rec->pinion_teeth;
@@ -38,4 +37,3 @@ cli_recording_speed(const gr_recording *rec, int *teeth, double *rpm)
     free(gs);
     return rc;
 }
-

@@ -1,0 +1,49 @@
+/* src/solve/gearsys_model.c: a gear config as a swept system (gearsys.h), for what sweeps
+ * the gear model: `gearrig sweep`, `gearrig orbit` and the report's bifurcation studies.
+ *
+ * Each loads a gear config, builds the dimensionless model at its [operating] point (Table
+ * 4), holds its power or its torque and sets Omega when asked; all integrate at the
+ * tolerances of gr_gearsys_ode, which Poincare classification needs (gearsys.h says why).
+ */
+#include "gearrig/gearsys.h"
+
+#include "gearrig/error.h"
+
+#include <math.h>
+
+const gr_ode_cfg gr_gearsys_ode = {.method = GR_ODE_ADAMS, .rtol = 1e-9, .atol = 1e-9,
+                                   .fixed_point = true};
+
+int
+gr_gearsys_model_open(const char *config, gr_gearsys_param which, double omega,
+                      bool hold_power, gr_gearsys_model *out)
+{
+    out->mesh = NULL;
+    if (gr_gearset_load(config, &out->gs) != GR_OK)
+        return GR_EINVAL;
+    int rc = gr_dyn_params_from_gearset(&out->gs, NULL, &out->p, &out->mesh);
+    if (rc != GR_OK) {
+        gr_mesh_destroy(out->mesh);
+        out->mesh = NULL;
+        return gr_error_prefix(rc, "%s", config);
+    }
+    gr_gearsys_init(&out->g, &out->p, which, &gr_gearsys_ode, &out->sys);
+    if (hold_power && (rc = gr_gearsys_set_power(&out->g, out->gs.power_w)) != GR_OK) {
+        gr_mesh_destroy(out->mesh);
+        out->mesh = NULL;
+        return rc;
+    }
+    if (!isnan(omega) && (rc = gr_gearsys_set(&out->g, GR_GEARSYS_SPEED, omega)) != GR_OK) {
+        gr_mesh_destroy(out->mesh);
+        out->mesh = NULL;
+        return rc;
+    }
+    return GR_OK;
+}
+
+void
+gr_gearsys_model_close(gr_gearsys_model *m)
+{
+    gr_mesh_destroy(m->mesh);
+    m->mesh = NULL;
+}
