@@ -3,6 +3,7 @@
 #include "testutil.h"
 
 #include "gearrig/error.h"
+#include "gearrig/cleanup.h"
 #include "gearrig/outfile.h"
 
 #include <dirent.h>
@@ -116,7 +117,7 @@ signal_while_writing(const char *dir, int sig, bool ignore)
         sigemptyset(&set);
         sigaddset(&set, sig);
         sigprocmask(SIG_UNBLOCK, &set, NULL);
-        gr_outfile_clean_on_signals();
+        gr_cleanup_install();
         gr_outfile *done = gr_outfile_open(tu_path(dir, "done.csv"));
         gr_outfile *old = gr_outfile_open(tu_path(dir, "old.csv"));
         gr_outfile *open = gr_outfile_open(tu_path(dir, "open.csv"));

@@ -8,10 +8,8 @@
  * Every gr_outfile_open() must be matched by gr_outfile_commit() or gr_outfile_abort().
  *
  * A program killed by a signal would leave its temporary files behind. The names of those
- * being written are therefore kept in a fixed table that a signal handler can walk:
- * gr_outfile_clean_on_signals() installs one for SIGINT, SIGTERM, SIGHUP, SIGPIPE and
- * SIGXFSZ (a file past RLIMIT_FSIZE) that removes them and then dies of the signal as it
- * would have (exit status 128 + signal).
+ * being written are therefore kept in a fixed table that a signal handler can walk with
+ * gr_outfile_remove_pending(): the program's one handler (cleanup.h) does.
  *
  * Input files are never modified: the loaders of configs, sidecars and recordings name
  * each file they read to gr_outfile_protect(), and once the program has called
@@ -57,13 +55,8 @@ int gr_outfile_claim(const char *path);
 void gr_outfile_guard_inputs(void);
 
 /* Remove the temporary file of every output still being written. Async-signal-safe (only
- * unlink on static storage): for signal handlers. The outputs themselves are left to their
- * owner, which is about to die. */
+ * unlink on static storage): for the signal handler of cleanup.h. The outputs themselves
+ * are left to their owner, which is about to die. */
 void gr_outfile_remove_pending(void);
-
-/* Install the handler described above for SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ,
- * leaving alone a signal that is ignored (nohup, a parent's SIG_IGN). A program that installs its
- * own handler for one of them must call gr_outfile_remove_pending() from it. */
-void gr_outfile_clean_on_signals(void);
 
 #endif

@@ -7,8 +7,9 @@
  * over it would replace the device or pipe with a file.
  *
  * The temporary names being written are copied into a static table of slots, each claimed
- * and released with an atomic flag, so that a signal handler (on any thread) can remove
- * them without allocating, locking or reading memory that the writer may free. A name too
+ * and released with an atomic flag, so that the program's signal handler (cleanup.c, on
+ * any thread) can remove them without allocating, locking or reading memory that the
+ * writer may free. A name too
  * long for a slot, or an output beyond the 32 at once that the table holds, is written as
  * usual but not removed on a signal.
  *
@@ -27,7 +28,6 @@
 
 #include <errno.h>
 #include <pthread.h>
-#include <signal.h>
 #include <stdatomic.h>
 #include <stdbool.h>
 #include <stdlib.h>
@@ -182,34 +182,6 @@ gr_outfile_remove_pending(void)
     for (int i = 0; i < PENDING_SLOTS; i++)
         if (atomic_load(&pending_state[i]) == SLOT_ARMED)
             unlink(pending_path[i]);
-}
-
-static void
-on_fatal_signal(int sig)
-{
-    int saved = errno;
-    gr_outfile_remove_pending();
-    /* SA_RESETHAND put the default action back and SA_NODEFER leaves the signal unblocked:
-     * raising it again ends the program as the signal would have. */
-    raise(sig);
-    errno = saved;
-}
-
-void
-gr_outfile_clean_on_signals(void)
-{
-    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGXFSZ};
-    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
-        struct sigaction old;
-        if (sigaction(sigs[i], NULL, &old) != 0 || old.sa_handler == SIG_IGN)
-            continue;
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_fatal_signal;
-        sigemptyset(&sa.sa_mask);
-        sa.sa_flags = SA_RESETHAND | SA_NODEFER;
-        sigaction(sigs[i], &sa, NULL);
-    }
 }
 
 bool

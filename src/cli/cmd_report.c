@@ -10,12 +10,10 @@
  * complete: an interrupted or failed run leaves the previous report as it was. The
  * destination is replaced only when it is empty or a previous report (summary.json with a gearrig
  * generated_by) holding no input of the session, and every input is checked before the
- * first simulation (check_dest, prepare_session). SIGINT and
- * SIGTERM remove the temporary folder and exit 130 / 143 (128 + the signal); one that
- * arrives while the new report is being moved into place waits for the move to finish.
+ * first simulation (check_dest, prepare_session). The folder is replaced by replace.h, and
+ * the program's signal handler (cleanup.h) removes the temporary folder on a fatal signal.
  */
-#define _XOPEN_SOURCE 700 /* mkdtemp, nftw */
-#define _DEFAULT_SOURCE   /* syscall(): getdents64 from the signal handler */
+#define _XOPEN_SOURCE 700
 
 #include "cli.h"
 
@@ -33,24 +31,18 @@
 #include "gearrig/json.h"
 #include "gearrig/outfile.h"
 #include "gearrig/path.h"
+#include "gearrig/replace.h"
 #include "gearrig/plot.h"
 #include "gearrig/spectrum.h"
 #include "gearrig/sweep.h"
 
-#include <dirent.h>
 #include <errno.h>
-#include <fcntl.h>
-#include <ftw.h>
 #include <getopt.h>
 #include <math.h>
-#include <signal.h>
-#include <stdatomic.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/syscall.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -818,92 +810,6 @@ time_figure(const char *dir, const setup *s, const char *slug, bool *made)
     return rc;
 }
 
-static int
-remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
-{
-    (void)st;
-    (void)flag;
-    (void)ftw;
-    return remove(path);
-}
-
-static void
-remove_tree(const char *dir)
-{
-    nftw(dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
-}
-
-/* ---- interruption: the temporary folder goes, the previous report stays ----
- * The handler may run on any thread (OpenMP workers do not block signals), so the phase is
- * an atomic that the handler and the move into place each claim by compare-and-swap: the
- * handler removes the folder only while it is still being built. */
-enum { REPORT_IDLE, REPORT_BUILDING, REPORT_MOVING, REPORT_CLEANING };
-static atomic_int report_phase;
-static volatile sig_atomic_t report_signal;
-static char report_tmp[2100];
-
-/* What getdents64 returns (linux/dirent.h). */
-struct raw_dirent {
-    uint64_t ino;
-    int64_t off;
-    unsigned short reclen;
-    unsigned char type;
-    char name[];
-};
-
-/* Remove name (under the folder fd parent) and all in it with async-signal-safe calls only:
- * no malloc, no stdio. A report nests 2 deep; 8 levels are followed. 0 when removed. */
-static int
-remove_tree_raw(int parent, const char *name, int depth)
-{
-    int fd = openat(parent, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
-    if (fd < 0)
-        return -1;
-    char buf[4096];
-    long n;
-    /* Reading from the start after each batch: entries removed meanwhile are not skipped. */
-    while (lseek(fd, 0, SEEK_SET) == 0 && (n = syscall(SYS_getdents64, fd, buf, sizeof buf)) > 0) {
-        int removed = 0;
-        for (long off = 0; off < n;) {
-            const struct raw_dirent *d = (const struct raw_dirent *)(const void *)(buf + off);
-            off += d->reclen;
-            const char *e = d->name;
-            if (e[0] == '.' && (e[1] == '\0' || (e[1] == '.' && e[2] == '\0')))
-                continue;
-            if (unlinkat(fd, e, 0) == 0 || (depth < 8 && remove_tree_raw(fd, e, depth + 1) == 0))
-                removed++;
-        }
-        if (!removed)
-            break; /* only "." and "..", or what cannot be removed */
-    }
-    close(fd);
-    return unlinkat(parent, name, AT_REMOVEDIR);
-}
-
-static void
-on_report_signal(int sig)
-{
-    int expect = REPORT_BUILDING;
-    if (atomic_compare_exchange_strong(&report_phase, &expect, REPORT_CLEANING))
-        remove_tree_raw(AT_FDCWD, report_tmp, 0);
-    else if (expect != REPORT_IDLE) {
-        report_signal = sig; /* moving: cmd_report exits when done; cleaning: that one exits */
-        return;
-    }
-    gr_outfile_remove_pending(); /* any output outside the folder still being written */
-    _exit(128 + sig);
-}
-
-/* The folder is complete or abandoned: from here cmd_report removes or moves it itself. */
-static void
-report_claim_tmp(void)
-{
-    int expect = REPORT_BUILDING;
-    if (!atomic_compare_exchange_strong(&report_phase, &expect, REPORT_MOVING))
-        for (;;)
-            pause(); /* a handler is removing the folder and will exit */
-}
-
 static void
 html_head(FILE *f, const session *ss)
 {
@@ -1157,123 +1063,46 @@ prepare_session(session *ss, const char *path, gr_claims *claims)
     return rc;
 }
 
-/* True when path, or the place of its last component (a symlink is removed with the folder
- * that holds it, whatever it points to), lies in or is the folder root (canonical). */
-static bool
-path_under(const char *root, const char *path)
+/* The inputs of the session, in the order a refusal names the first in a folder. */
+static size_t
+session_inputs(const session *ss, const char *session_path, const char **in, size_t max)
 {
-    if (strcmp(root, "/") == 0)
-        return true;
-    size_t n = strlen(root);
-    char *where[2] = {realpath(path, NULL), gr_path_resolve_new(path)};
-    bool in = false;
-    for (int i = 0; i < 2; i++) {
-        in = in || (where[i] && strncmp(where[i], root, n) == 0
-                    && (where[i][n] == '/' || where[i][n] == '\0'));
-        free(where[i]);
-    }
-    return in;
-}
-
-/* The first input of the session that lies in the folder root (canonical), or NULL. */
-static const char *
-input_under(const session *ss, const char *session_path, const char *root)
-{
-    if (strcmp(session_path, "-") != 0 && path_under(root, session_path))
-        return session_path;
+    size_t n = 0;
+#define ADD(p)                                                                              \
+    do {                                                                                    \
+        if (n < max)                                                                        \
+            in[n++] = (p);                                                                  \
+    } while (0)
+    if (strcmp(session_path, "-") != 0)
+        ADD(session_path);
     for (size_t i = 0; i < ss->n; i++) {
-        const setup *s = &ss->s[i];
-        if (path_under(root, s->gear))
-            return s->gear;
-        if (path_under(root, s->test))
-            return s->test;
-        if (path_under(root, s->rec_test.path))
-            return s->rec_test.path;
+        ADD(ss->s[i].gear);
+        ADD(ss->s[i].test);
+        ADD(ss->s[i].rec_test.path);
     }
     for (size_t i = 0; i < ss->nex; i++) {
-        if (path_under(root, ss->ex[i].path))
-            return ss->ex[i].path;
-        if (path_under(root, ss->ex[i].rec.path))
-            return ss->ex[i].rec.path;
+        ADD(ss->ex[i].path);
+        ADD(ss->ex[i].rec.path);
     }
-    if (ss->claims[0] && path_under(root, ss->claims))
-        return ss->claims;
+    if (ss->claims[0])
+        ADD(ss->claims);
     if (ss->sw) {
-        if (path_under(root, ss->sweeps_path))
-            return ss->sweeps_path;
+        ADD(ss->sweeps_path);
         for (size_t k = 0; k < ss->sw->ndesigns; k++)
-            if (path_under(root, ss->sw->gear[k]))
-                return ss->sw->gear[k];
+            ADD(ss->sw->gear[k]);
     }
-    return NULL;
+#undef ADD
+    return n;
 }
 
-/* dir holds nothing but "." and "..". */
-static bool
-is_empty_folder(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d)
-        return false;
-    bool empty = true;
-    for (struct dirent *e; empty && (e = readdir(d));)
-        empty = strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0;
-    closedir(d);
-    return empty;
-}
-
-/* A previous report is recognised by its summary.json: a JSON object whose generated_by
- * reads "gearrig <version>", as every report writes it. */
-static bool
-is_report(const char *dir)
-{
-    char path[4200];
-    snprintf(path, sizeof path, "%s/summary.json", dir);
-    char *buf;
-    if (gr_file_read(path, "a summary", &buf, NULL) != GR_OK)
-        return false;
-    gr_json *doc = gr_json_parse(buf);
-    const char *by = gr_json_string(gr_json_get(doc, "generated_by"));
-    bool yes = by && strncmp(by, "gearrig ", 8) == 0;
-    gr_json_free(doc);
-    free(buf);
-    return yes;
-}
-
-/* The destination may be replaced only when it is absent, empty, or a previous report that holds
- * no input of the session: the move into place removes the old folder whole. */
+/* The destination may be replaced only when it is absent, empty, or a previous report that
+ * holds no input of the session: the move into place removes the old folder whole. */
 static int
 check_dest(const session *ss, const char *session_path, const char *dest)
 {
-    const char *base = strrchr(dest, '/');
-    base = base ? base + 1 : dest;
-    if (!*base || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
-        return gr_error(GR_EINVAL, "the report folder needs a name of its own, not '.', '..' "
-                        "or '/': '%s'", dest);
-    struct stat st;
-    if (lstat(dest, &st) != 0) /* absent (or under a file: mkdtemp says so) */
-        return errno == ENOENT || errno == ENOTDIR
-                   ? GR_OK
-                   : gr_error(GR_EIO, "cannot inspect the report folder (%s): '%s'",
-                              strerror(errno), dest);
-    if (S_ISLNK(st.st_mode))
-        return gr_error(GR_EINVAL, "refusing to replace a symbolic link with a report: '%s'",
-                        dest);
-    if (!S_ISDIR(st.st_mode))
-        return gr_error(GR_EINVAL, "refusing to replace a file with a report: '%s'", dest);
-    char *root = realpath(dest, NULL);
-    if (!root)
-        return gr_error(GR_EIO, "cannot inspect the report folder (%s): '%s'", strerror(errno),
-                        dest);
-    const char *in = input_under(ss, session_path, root);
-    free(root);
-    if (in)
-        return gr_error(GR_EINVAL, "refusing to replace a folder that holds an input of the "
-                        "session (%s): '%s'", in, dest);
-    if (!is_report(dest) && !is_empty_folder(dest)) /* an empty one has nothing to lose */
-        return gr_error(GR_EINVAL, "refusing to replace a folder that is not a gearrig report "
-                        "(no summary.json written by gearrig): '%s'", dest);
-    return GR_OK;
+    const char *in[1 + 3 * MAX_SETUPS + 2 * MAX_EXAMPLES + 2 + MAX_DESIGNS];
+    size_t n = session_inputs(ss, session_path, in, sizeof in / sizeof in[0]);
+    return gr_replace_check(dest, in, n);
 }
 
 /* Append word to the command line cmd (n bytes), single-quoted when the shell would split
@@ -1362,15 +1191,6 @@ cmd_report(int argc, char **argv)
         gr_error(GR_ENOMEM, "out of memory: '%s'", "report");
         return cli_fail();
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_report_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    /* The report folder is made by mkdtemp (0700); it gets the mode a mkdir would give. */
-    mode_t mask = umask(0);
-    umask(mask);
     gr_claims *claims = calloc(1, sizeof *claims);
     gr_claim_result *cr = calloc(4 * GR_MAX_CLAIMS * 8, sizeof *cr);
     size_t ncr = 0;
@@ -1395,10 +1215,7 @@ cmd_report(int argc, char **argv)
         rc = gr_error(GR_EIO, "cannot create the reports folder (%s): '%s'", strerror(errno),
                       "reports");
     if (rc == GR_OK) {
-        snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", dest);
-        if (!mkdtemp(tmp)) /* named as the user gave it: the random name says nothing */
-            rc = gr_error(GR_EIO, "cannot create the report folder (%s): '%s'", strerror(errno),
-                          dest);
+        rc = gr_replace_begin(dest, tmp, sizeof tmp);
         append_word(command, sizeof command, "gearrig");
         append_word(command, sizeof command, "report");
         append_word(command, sizeof command, path);
@@ -1408,10 +1225,6 @@ cmd_report(int argc, char **argv)
         }
     }
     bool made_tmp = rc == GR_OK;
-    if (made_tmp) {
-        snprintf(report_tmp, sizeof report_tmp, "%s", tmp);
-        atomic_store(&report_phase, REPORT_BUILDING);
-    }
     if (rc == GR_OK) {
         snprintf(simdir, sizeof simdir, "%s/sim", tmp);
         if (mkdir(simdir, 0777) != 0)
@@ -1522,35 +1335,14 @@ cmd_report(int argc, char **argv)
     }
     if (rc == GR_OK)
         rc = write_html(tmp, ss, command, cr, ncr, has_time);
-    if (rc == GR_OK && chmod(tmp, 0777 & ~mask) != 0)
-        rc = gr_error(GR_EIO, "cannot set the report folder's mode (%s): '%s'", strerror(errno),
-                      dest);
     /* Checked again: the folder may have changed in the minutes the report took. */
     if (rc == GR_OK)
         rc = check_dest(ss, path, dest);
-    /* Into place: the old report aside, the new one in, the old one removed. */
-    if (made_tmp)
-        report_claim_tmp();
-    if (rc == GR_OK) {
-        char old[2200];
-        snprintf(old, sizeof old, "%s.old.%ld", dest, (long)getpid());
-        struct stat st;
-        bool had = lstat(dest, &st) == 0;
-        if (had && rename(dest, old) != 0)
-            rc = gr_error(GR_EIO, "cannot move the previous report aside (%s): '%s'",
-                          strerror(errno), dest);
-        if (rc == GR_OK && rename(tmp, dest) != 0) {
-            rc = gr_error(GR_EIO, "cannot rename the report into place (%s): '%s'",
-                          strerror(errno), dest);
-            if (had)
-                rename(old, dest);
-        }
-        if (rc == GR_OK) {
-            made_tmp = false;
-            if (had)
-                remove_tree(old);
-        }
-    }
+    /* Into place, or the temporary folder removed. */
+    if (rc == GR_OK)
+        rc = gr_replace_commit(tmp, dest);
+    else if (made_tmp)
+        gr_replace_abort(tmp);
     if (rc == GR_OK && json)
         rc = gr_json_write(root, stdout);
     if (rc == GR_OK && !json) {
@@ -1562,9 +1354,6 @@ cmd_report(int argc, char **argv)
         printf("claims: %zu verdicts, %zu differ from their expectation (gearrig claims)\n", ncr,
                bad);
     }
-    if (made_tmp)
-        remove_tree(tmp);
-    atomic_store(&report_phase, REPORT_IDLE);
     gr_json_free(root);
     free(claims);
     free(cr);
@@ -1582,7 +1371,5 @@ cmd_report(int argc, char **argv)
         gr_analysis_free(ss->s[i].an_test);
     }
     free(ss);
-    if (report_signal)
-        return 128 + report_signal; /* interrupted while moving: the report is whole */
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

@@ -6,6 +6,7 @@
  */
 #include "cli.h"
 
+#include "gearrig/cleanup.h"
 #include "gearrig/datadir.h"
 #include "gearrig/error.h"
 #include "gearrig/numeric.h"
@@ -95,7 +96,7 @@ int
 main(int argc, char **argv)
 {
     gr_numeric_init();
-    gr_outfile_clean_on_signals(); /* no half-written temporary file outlives a kill */
+    gr_cleanup_install();      /* no temporary file or folder outlives a kill */
     gr_outfile_guard_inputs();     /* and no output of a run replaces one of its inputs */
     if (argc < 2)
         return usage(CLI_EXIT_USAGE);

@@ -1,0 +1,45 @@
+/* include/gearrig/replace.h: a report folder replaced whole, or not at all.
+ *
+ * outfile.h does this for one file; this is the same for a folder of them. The new folder
+ * is built under a temporary name beside the destination (<dest>.tmp.XXXXXX, so that the
+ * renames stay on one file system), and moved into place only when complete: an
+ * interrupted or failed run leaves the previous folder as it was. While it is being built,
+ * the program's signal handler (cleanup.h) removes it on a fatal signal; while it is being
+ * moved, a signal waits for the move to end.
+ *
+ * Because the move removes the previous folder whole, a destination may be replaced only
+ * when it is absent, empty, or a previous report (its summary.json a JSON object whose
+ * generated_by reads "gearrig <version>", as every report writes it), and when it holds
+ * none of the run's inputs (under any spelling, or through a symbolic link inside it).
+ */
+#ifndef GEARRIG_REPLACE_H
+#define GEARRIG_REPLACE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+/* Whether dir holds a summary.json written by gearrig (see above). */
+bool gr_replace_is_report(const char *dir);
+
+/* GR_OK when dest may be replaced: it needs a name of its own (not ".", ".." or "/"), and
+ * is absent, or a folder (not a symbolic link) that is empty or a previous report and in
+ * which none of the n inputs lies (GR_EINVAL naming the first). */
+int gr_replace_check(const char *dest, const char *const *inputs, size_t n);
+
+/* Make the temporary folder <dest>.tmp.XXXXXX (its name into tmp, n bytes) and arm the
+ * signal handler with it. GR_EIO naming dest (not the random name) when it cannot be made. */
+int gr_replace_begin(const char *dest, char *tmp, size_t n);
+
+/* Move the finished folder tmp to dest: its mode set to what mkdir would give (0777 less
+ * the umask), the previous dest set aside, tmp renamed in, the previous one removed. On a
+ * failure the previous dest is put back and tmp removed. A signal arriving meanwhile ends
+ * the program only once the move is over. */
+int gr_replace_commit(const char *tmp, const char *dest);
+
+/* Give up: remove tmp whole (signals held meanwhile). */
+void gr_replace_abort(const char *tmp);
+
+/* Remove dir and everything in it, symbolic links not followed. */
+void gr_replace_remove_tree(const char *dir);
+
+#endif
