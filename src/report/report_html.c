@@ -1,0 +1,246 @@
+/* src/report/report_html.c: the report's index.html, self-contained (figures embedded).
+ *
+ * The title (marked when the test data are synthetic stand-ins), what was run, per setup
+ * the comparison of simulation and test channel by channel (band RMS, 1x-5x, ratios and
+ * dB, the dominant line) with its spectra and time signals, the two designs' 1x and 2x
+ * side by side, the bifurcation studies, the measured examples and the claims' verdicts.
+ */
+#include "report_parts.h"
+
+#include "gearrig/error.h"
+#include "gearrig/html.h"
+#include "gearrig/outfile.h"
+#include "gearrig/poincare.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+static void
+html_head(FILE *f, const session *ss)
+{
+    fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>", f);
+    if (ss->synthetic)
+        fputs("SYNTHETIC STAND-IN: ", f);
+    gr_html_text(f, ss->title);
+    fputs("</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}"
+          "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;"
+          "text-align:right}th{background:#eee}td.l,th.l{text-align:left}img{max-width:100%}"
+          ".warn{background:#fff3cd;border:1px solid #e0c060;padding:0.6em}"
+          ".ok{color:#176317}.bad{color:#a0101a;font-weight:bold}</style></head><body>\n<h1>", f);
+    if (ss->synthetic)
+        fputs("SYNTHETIC STAND-IN: ", f);
+    gr_html_text(f, ss->title);
+    fputs("</h1>\n", f);
+}
+
+static void
+sweeps_html(FILE *f, const char *dir, const sweeps *w, int *rc)
+{
+    char path[4096];
+    fputs("\n<h2>Bifurcation studies (Section 5, Tables 4-7)</h2>\n<p>The dimensionless model "
+          "from each design's [operating] point, 200 kW held (the torque follows the speed), "
+          "one parameter swept; the DTE sampled once per mesh period after the transient; "
+          "lambda_max by two nearby trajectories (docs/sweeps.md).</p>\n", f);
+    for (size_t i = 0; i < w->n && *rc == GR_OK; i++) {
+        const sweep_def *d = &w->sw[i];
+        fputs("<h3>", f);
+        gr_html_text(f, d->label);
+        fputs("</h3>\n<table><tr><th class=l>design</th><th>points</th><th>periodic</th>"
+              "<th>quasi-periodic</th><th>chaotic</th><th>other</th><th>chaotic width</th>"
+              "<th class=l>chaotic at</th></tr>\n", f);
+        for (size_t k = 0; k < w->ndesigns; k++) {
+            const sweep_run *r = &d->run[k];
+            size_t cnt[5] = {0};
+            for (size_t j = 0; j < r->n; j++)
+                cnt[r->motion[j] <= 2 ? r->motion[j] : 3]++;
+            fprintf(f, "<tr><td class=l>%s</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td>"
+                       "<td>%zu</td><td>%.4g</td><td class=l>", w->name[k], r->n, cnt[0], cnt[1],
+                    cnt[2], cnt[3], r->chaotic_width);
+            for (size_t j = 0; j < r->n; j++)
+                if (r->motion[j] == GR_MOTION_CHAOTIC)
+                    fprintf(f, "%.4g ", r->param[j]);
+            fputs("</td></tr>\n", f);
+        }
+        fputs("</table>\n", f);
+        snprintf(path, sizeof path, "%s/bifurcation-%zu.png", dir, i);
+        *rc = gr_html_image(f, path, "bifurcation diagram, GMBP and OSG");
+        snprintf(path, sizeof path, "%s/lyapunov-%zu.png", dir, i);
+        if (*rc == GR_OK && w->lyapunov)
+            *rc = gr_html_image(f, path, "largest Lyapunov exponent, GMBP and OSG");
+    }
+}
+
+/* What was run: the program, the command, each setup's inputs. */
+static void
+run_html(FILE *f, const session *ss, const char *command)
+{
+    fputs("<h2>What was run</h2>\n<table><tr><th class=l>item</th><th class=l>value</th></tr>", f);
+    fprintf(f, "<tr><td class=l>program</td><td class=l>gearrig %s</td></tr>", GR_VERSION);
+    fputs("<tr><td class=l>command</td><td class=l>", f);
+    gr_html_text(f, command);
+    fputs("</td></tr>", f);
+    for (size_t i = 0; i < ss->n; i++) {
+        fputs("<tr><td class=l>", f);
+        gr_html_text(f, ss->s[i].label);
+        fputs("</td><td class=l>", f);
+        gr_html_text(f, ss->s[i].gear);
+        fprintf(f, " (fnv1a-64 %s), condition %s; test ", ss->s[i].hash, ss->s[i].condition);
+        gr_html_text(f, ss->s[i].test);
+        fprintf(f, " (%s)</td></tr>", ss->s[i].rec_test.provenance ? "synthetic" : "measured");
+    }
+    fputs("</table>\n<p>Spectra: Hann window, 4096 Hz, 8192 points, 3200 lines (0-1600 Hz, "
+          "0.5 Hz), amplitude-corrected peak values. Ratios are simulation / test, differences "
+          "20 log10(simulation / test) in dB.</p>\n", f);
+}
+
+/* One setup: its comparison table, warnings, spectra and time figure. */
+static int
+setup_html(FILE *f, const char *dir, const setup *s)
+{
+    char path[4096];
+    int rc = GR_OK;
+    char slug[96];
+    report_setup_slug(s, slug, sizeof slug);
+    fputs("<h2>", f);
+    gr_html_text(f, s->label);
+    fprintf(f, "</h2>\n<p>mesh frequency %.4f Hz</p>\n<table><tr><th class=l>channel</th>"
+               "<th>band RMS sim</th><th>band RMS test</th><th>dB</th>", s->mesh_hz);
+    for (int k = 1; k <= 5; k++)
+        fprintf(f, "<th>%dx sim</th><th>%dx test</th><th>ratio</th><th>dB</th>", k, k);
+    fputs("<th>dominant sim / test</th></tr>\n", f);
+    for (size_t c = 0; c < s->cmp.n; c++) {
+        const gr_compare_channel *cc = &s->cmp.ch[c];
+        fprintf(f, "<tr><td class=l>%s %s</td><td>%.4g</td><td>%.4g</td><td>%+.2f</td>",
+                cc->location, cc->direction, cc->band_rms_a, cc->band_rms_b, cc->band_rms_db);
+        for (int k = 0; k < 5; k++) {
+            bool in = k < cc->orders;
+            fprintf(f, "<td>%.4g</td><td>%.4g</td><td>%.3f</td><td>%+.2f</td>",
+                    in ? cc->amp_a[k] : NAN, in ? cc->amp_b[k] : NAN, in ? cc->ratio[k] : NAN,
+                    in ? cc->diff_db[k] : NAN);
+        }
+        /* 0: neither line stands above its noise floor (analysis.h). */
+        static const char *const dom[] = {"unknown", "1x", "2x"};
+        fprintf(f, "<td>%s / %s</td></tr>\n", dom[cc->dominant_a == 1 || cc->dominant_a == 2
+                                                       ? cc->dominant_a : 0],
+                dom[cc->dominant_b == 1 || cc->dominant_b == 2 ? cc->dominant_b : 0]);
+    }
+    fputs("</table><p>Amplitudes in m/s&sup2; (peak); band RMS over 0-1600 Hz.</p>\n", f);
+    for (size_t w = 0; w < s->cmp.nwarnings; w++) { /* converted units, bands that differ */
+        fputs("<p class=warn>", f);
+        gr_html_text(f, s->cmp.warnings[w]);
+        fputs("</p>\n", f);
+    }
+    for (size_t c = 0; c < s->cmp.n && rc == GR_OK; c++) {
+        snprintf(path, sizeof path, "%s/spectrum-%s-%zu.png", dir, slug, c);
+        rc = gr_html_image(f, path, "spectrum, simulation and test");
+        fputs("\n", f);
+    }
+    if (rc == GR_OK && s->has_time) {
+        snprintf(path, sizeof path, "%s/time-%s.png", dir, slug);
+        rc = gr_html_image(f, path, "time signal, raw and wavelet-denoised");
+        fputs("<p>Wavelet denoising as the paper prescribes it (universal threshold, noise "
+              "level from the finest level's median absolute deviation) takes the 3x-4x mesh "
+              "lines of 1125-1500 Hz, which fall in that finest level (1024-2048 Hz), for "
+              "noise; where they dominate it removes most of the signal. The raw signal is "
+              "the one compared (docs/signal.md).</p>\n", f);
+    }
+    fprintf(f, "\n<p>Spectra as numbers: <a href=\"spectra-%s.csv\">spectra-%s.csv</a></p>\n",
+            slug, slug);
+    return rc;
+}
+
+/* A measured example from another rig: its source, mesh lines and spectrum. */
+static int
+example_html(FILE *f, const char *dir, const example *e, size_t i)
+{
+    char path[4096];
+    fputs("\n<h2>A measured example from another rig: ", f);
+    gr_html_text(f, e->label);
+    fputs("</h2>\n<p>Source: ", f);
+    gr_html_text(f, e->rec.source);
+    fputs(" (provenance = measured; see the ATTRIBUTION.md beside the recording). Not a "
+          "CL-100 recording: it shows what a real gearbox spectrum looks like beside the "
+          "stand-ins.", f);
+    if (e->rec.fs_hz == 1.0)
+        fputs(" Its sampling rate is undocumented: frequencies are in cycles per sample, and "
+              "the tooth count and speed are inferred from the spectrum.", f);
+    fprintf(f, "</p>\n<table><tr><th class=l>channel</th>");
+    for (int k = 1; k <= EXAMPLE_ORDERS; k++)
+        fprintf(f, "<th>%dx</th>", k);
+    fputs("</tr>\n", f);
+    for (size_t c = 0; c < e->rec.nch; c++) {
+        fputs("<tr><td class=l>", f);
+        gr_html_text(f, e->rec.ch[c].name);
+        fputs("</td>", f);
+        for (size_t k = 0; k < e->h[c].n; k++)
+            fprintf(f, "<td>%.4g</td>", e->h[c].h[k].found ? e->h[c].h[k].amp_peak : NAN);
+        fputs("</tr>\n", f);
+    }
+    fputs("</table>\n", f);
+    snprintf(path, sizeof path, "%s/example-%zu.png", dir, i);
+    return gr_html_image(f, path, "spectrum of the measured example");
+}
+
+/* The claims' verdicts, each with its evidence. */
+static void
+claims_html(FILE *f, const session *ss)
+{
+    fputs("\n<h2>Claims of the paper</h2>\n<table><tr><th class=l>claim</th><th class=l>"
+          "statement</th><th class=l>source</th><th class=l>setup</th><th class=l>values</th>"
+          "<th class=l>verdict</th><th class=l>expected</th><th class=l>note</th></tr>\n", f);
+    for (size_t i = 0; i < ss->ncr; i++) {
+        const gr_claim_result *r = &ss->cr[i];
+        fprintf(f, "<tr><td class=l>%s</td><td class=l>", r->claim->id);
+        gr_html_text(f, r->claim->statement);
+        fprintf(f, "</td><td class=l>%s</td><td class=l>%s</td><td class=l>",
+                gr_claim_source_name(r->source), r->setup);
+        for (size_t k = 0; k < r->nvalues; k++)
+            fprintf(f, "%s %.4g<br>", r->value_names[k], r->values[k]);
+        fprintf(f, "</td><td class=\"l %s\">%s</td><td class=l>%s</td><td class=l>",
+                r->verdict == r->expect ? "ok" : "bad", gr_claim_verdict_name(r->verdict),
+                gr_claim_verdict_name(r->expect));
+        gr_html_text(f, r->claim->note);
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</table>\n<p>All the numbers: <a href=\"summary.json\">summary.json</a>.</p>\n"
+          "</body></html>\n", f);
+}
+
+int
+report_write_html(const char *dir, const session *ss, const char *command)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/index.html", dir);
+    gr_outfile *o = gr_outfile_open(path);
+    if (!o)
+        return GR_EIO;
+    FILE *f = gr_outfile_stream(o);
+    int rc = GR_OK;
+    html_head(f, ss);
+    if (ss->synthetic)
+        fputs("<p class=\"warn\">The test recordings of this report are <b>synthetic "
+              "stand-ins</b> (provenance = synthetic): simulations passed through a stated "
+              "measurement chain (docs/rigdata.md), not measurements of the CL-100 rig. Put real "
+              "recordings in rigdata/ to compare with the rig.</p>\n", f);
+    run_html(f, ss, command);
+    for (size_t i = 0; i < ss->n && rc == GR_OK; i++)
+        rc = setup_html(f, dir, &ss->s[i]);
+    if (rc == GR_OK) {
+        fputs("<h2>GMBP against OSG: 1x and 2x mesh lines, output bearing cover y</h2>\n", f);
+        snprintf(path, sizeof path, "%s/bars.png", dir);
+        if (access(path, R_OK) == 0)
+            rc = gr_html_image(f, path, "1x and 2x amplitudes of each setup");
+    }
+    if (rc == GR_OK && ss->sw)
+        sweeps_html(f, dir, ss->sw, &rc);
+    for (size_t i = 0; i < ss->nex && rc == GR_OK; i++)
+        rc = example_html(f, dir, &ss->ex[i], i);
+    claims_html(f, ss);
+    if (rc != GR_OK) {
+        gr_outfile_abort(o);
+        return rc;
+    }
+    return gr_outfile_commit(o);
+}

@@ -1,0 +1,128 @@
+/* src/report/report_parts.h: what the files of the report share (not a public header).
+ *
+ * The session as loaded (session.c), the state of a run kept in it (report_run.c), and
+ * the writers of its figures (report_figures.c), summary.json (report_json.c) and HTML
+ * (report_html.c). The public face is include/gearrig/report.h.
+ */
+#ifndef GEARRIG_REPORT_PARTS_H
+#define GEARRIG_REPORT_PARTS_H
+
+#include "gearrig/analysis.h"
+#include "gearrig/claims.h"
+#include "gearrig/compare.h"
+#include "gearrig/gearset.h"
+#include "gearrig/harmonics.h"
+#include "gearrig/json.h"
+#include "gearrig/recording.h"
+#include "gearrig/report.h"
+#include "gearrig/vsensor.h"
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#define MAX_SETUPS 16
+#define MAX_EXAMPLES 4
+#define MAX_SWEEPS 8
+#define MAX_DESIGNS 4
+#define EXAMPLE_ORDERS 4
+/* Room for the verdicts: each claim for every source and setup. */
+#define MAX_CLAIM_RESULTS (4 * GR_MAX_CLAIMS * 8)
+
+/* One sweep of one design, as the report keeps it. */
+typedef struct {
+    size_t n;
+    double *param, *lambda, *dte_lo, *dte_hi; /* per point */
+    int *motion, *period;
+    double *pts_x, *pts_y;                    /* every Poincare sample: param, DTE */
+    size_t npts;
+    double chaotic_width;                     /* total parameter width classified chaotic */
+} sweep_run;
+
+typedef struct {
+    char label[200];
+    int param;
+    double from, to, omega;
+    long steps;
+    sweep_run run[MAX_DESIGNS];
+} sweep_def;
+
+typedef struct {
+    long transient, samples;
+    bool lyapunov;
+    char gear[MAX_DESIGNS][1024];
+    int gear_line[MAX_DESIGNS];   /* of each design's gear key in the sweeps file */
+    char name[MAX_DESIGNS][64];
+    size_t ndesigns;
+    sweep_def sw[MAX_SWEEPS];
+    size_t n;
+} sweeps;
+
+/* A measured recording from another rig, shown for what a real spectrum looks like. Its
+ * rate may be undocumented (fs_hz = 1: cycles per sample), so it is analysed here in one
+ * Hann block of the largest power of two it holds, over the whole band to fs/2, rather
+ * than by the 4096 Hz path of the setups. */
+typedef struct {
+    char label[200], path[1024];
+    int line;                /* of its recording key in the session file */
+    gr_recording rec;
+    size_t nfft;
+    double df, mesh, shaft;
+    gr_harmonics h[GR_REC_MAX_CHANNELS];
+    double *spec;            /* nch x (nfft / 2 + 1) peak amplitudes */
+} example;
+
+typedef struct {
+    char label[200], gear[1024], condition[64], test[1024];
+    char section[32];                       /* "setup.N" */
+    int gear_line, condition_line, test_line; /* of those keys in the session file */
+    gr_gearset gs;
+    char hash[17];
+    gr_vsensor_run sim;
+    gr_recording rec_sim, rec_test;
+    gr_analysis *an_sim, *an_test;
+    gr_comparison cmp;
+    double mesh_hz;
+    bool has_time;                          /* its time-signal figure was made */
+} setup;
+
+struct gr_session {
+    char *path;                  /* as given */
+    char name[200], title[200], claims[1024];
+    int claims_line, sweeps_line;  /* of those keys in the session file, 0 when absent */
+    setup s[MAX_SETUPS];
+    size_t n;
+    example ex[MAX_EXAMPLES];
+    size_t nex;
+    char sweeps_path[1024];
+    sweeps *sw;                  /* NULL without a sweeps file */
+    bool synthetic;          /* some test recording is synthetic */
+    gr_claims *claims_set;       /* loaded when claims[0] */
+    gr_claim_result *cr;         /* the verdicts, once judged */
+    size_t ncr;
+};
+typedef struct gr_session session;
+
+/* session.c */
+/* <design>-<condition>, lower case: the name of a setup's outputs. */
+void report_setup_slug(const setup *s, char *out, size_t n);
+
+/* report_figures.c: each writes its PNG and SVG into dir. */
+int report_spectra(const char *dir, const setup *s, const char *slug);
+int report_time_figure(const char *dir, const setup *s, const char *slug, bool *made);
+int report_bars_figure(const char *dir, const session *ss);
+int report_sweep_figures(const char *dir, const sweeps *w, size_t i);
+int report_example_figure(const char *dir, const example *e, size_t index);
+
+/* report_json.c: summary.json's document (root, an object, filled in); tmp is the folder
+ * being built, dest where it goes (the paths recorded name dest). */
+void report_summary(gr_json *root, const session *ss, const char *command, const char *tmp,
+                    const char *dest);
+/* Judge the claims on root and add them to it. */
+void report_claims(gr_json *root, session *ss);
+int report_write_summary(const char *dir, const gr_json *root);
+
+/* report_html.c: index.html in dir. */
+int report_write_html(const char *dir, const session *ss, const char *command);
+
+#endif

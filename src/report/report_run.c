@@ -1,0 +1,285 @@
+/* src/report/report_run.c: the run of a report (report.h): setups, examples, studies.
+ *
+ * Each setup's condition is simulated into a recording under sim/ (vsensor.h), both it
+ * and the test recording are analysed alike (analysis.h) and compared (compare.h). A
+ * measured example's rate may be undocumented (fs_hz = 1: cycles per sample), so it is
+ * analysed in one Hann block of the largest power of two it holds, over the whole band to
+ * fs/2, rather than by the 4096 Hz path of the setups. Each bifurcation study sweeps its
+ * parameter for every design (sweep.h), the power held as Tables 4-7 give it. Everything
+ * goes into a temporary folder that replaces the destination only when complete
+ * (replace.h), checked before the work and again before the move.
+ */
+#define _XOPEN_SOURCE 700
+
+#include "report_parts.h"
+
+#include "gearrig/error.h"
+#include "gearrig/gearsys.h"
+#include "gearrig/replace.h"
+#include "gearrig/spectrum.h"
+#include "gearrig/sweep.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+/* Run one sweep of one design and keep what the report shows. */
+static int
+run_sweep(const sweeps *w, sweep_def *d, size_t di, char *name, size_t name_n)
+{
+    gr_gearsys_model m;
+    int rc = gr_gearsys_model_open(w->gear[di], (gr_gearsys_param)d->param, d->omega, true, &m);
+    if (rc != GR_OK)
+        return rc;
+    snprintf(name, name_n, "%s", m.gs.name);
+    double y0[GR_DYN_NSTATE];
+    gr_gearsys_start(&m.g, y0);
+    gr_sweep_cfg cfg = {.from = d->from, .to = d->to, .steps = d->steps,
+                        .direction = GR_SWEEP_UP, .chains = d->steps >= 2 ? 2 : 1,
+                        .continue_from = GR_CONTINUE_TRANSIENT,
+                        .poincare = {.transient_periods = w->transient,
+                                     .sample_periods = w->samples},
+                        .lyapunov = w->lyapunov, .threads = 0, .y0 = y0};
+    gr_sweep s = {0};
+    rc = gr_sweep_run(&m.sys, &m.g, &cfg, &s);
+    sweep_run *r = &d->run[di];
+    size_t n = rc == GR_OK ? s.count : 0, total = 0;
+    for (size_t i = 0; i < n; i++)
+        total += s.pts[i].samples.count;
+    r->param = calloc(n + 1, sizeof(double));
+    r->lambda = calloc(n + 1, sizeof(double));
+    r->dte_lo = calloc(n + 1, sizeof(double));
+    r->dte_hi = calloc(n + 1, sizeof(double));
+    r->motion = calloc(n + 1, sizeof(int));
+    r->period = calloc(n + 1, sizeof(int));
+    r->pts_x = calloc(total + 1, sizeof(double));
+    r->pts_y = calloc(total + 1, sizeof(double));
+    if (rc == GR_OK && (!r->param || !r->lambda || !r->dte_lo || !r->dte_hi || !r->motion
+                        || !r->period || !r->pts_x || !r->pts_y))
+        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", d->label);
+    double step = d->steps > 1 ? (d->to - d->from) / (double)(d->steps - 1) : 0.0;
+    for (size_t i = 0; i < n && rc == GR_OK; i++) {
+        const gr_sweep_point *pt = &s.pts[i];
+        r->param[i] = pt->param;
+        r->lambda[i] = pt->has_lyap ? pt->lyap.per_period : NAN;
+        r->motion[i] = pt->cls.motion;
+        r->period[i] = pt->cls.period;
+        r->dte_lo[i] = INFINITY;
+        r->dte_hi[i] = -INFINITY;
+        double *dte = r->pts_y + r->npts; /* this point's samples, in place */
+        rc = gr_gearsys_poincare_dte(&m.g, pt->param, &pt->samples, dte, NULL);
+        for (size_t k = 0; rc == GR_OK && k < pt->samples.count; k++) {
+            r->pts_x[r->npts++] = pt->param;
+            r->dte_lo[i] = fmin(r->dte_lo[i], dte[k]);
+            r->dte_hi[i] = fmax(r->dte_hi[i], dte[k]);
+        }
+        /* Each chaotic point stands for one step of the parameter. */
+        if (pt->cls.motion == GR_MOTION_CHAOTIC)
+            r->chaotic_width += fabs(step);
+    }
+    r->n = n;
+    gr_sweep_free(&s);
+    gr_gearsys_model_close(&m);
+    return rc;
+}
+
+static int
+run_sweeps(session *ss, const char *dir)
+{
+    sweeps *w = ss->sw;
+    int rc = GR_OK;
+    for (size_t i = 0; i < w->n && rc == GR_OK; i++) {
+        for (size_t k = 0; k < w->ndesigns && rc == GR_OK; k++)
+            rc = run_sweep(w, &w->sw[i], k, w->name[k], sizeof w->name[k]);
+        if (rc == GR_OK)
+            rc = report_sweep_figures(dir, w, i);
+    }
+    return rc;
+}
+
+static int
+run_example(example *e)
+{
+    int rc = gr_recording_open(e->path, &e->rec);
+    int teeth = 0;
+    double rpm = 0.0;
+    if (rc == GR_OK)
+        rc = gr_vsensor_recording_speed(&e->rec, &teeth, &rpm);
+    if (rc == GR_OK && (teeth <= 0 || !(rpm > 0.0)))
+        rc = gr_error(GR_EINVAL, "%s: no mesh frequency (pinion_teeth and speed_rpm): '%s'",
+                      e->path, "[recording]");
+    if (rc != GR_OK)
+        return rc;
+    e->shaft = rpm / 60.0;
+    e->mesh = teeth * e->shaft;
+    size_t n = 1;
+    while (2 * n <= (size_t)e->rec.frames && 2 * n <= (1u << 20))
+        n *= 2;
+    e->nfft = n;
+    e->df = e->rec.fs_hz / (double)n;
+    size_t bins = n / 2 + 1, nch = e->rec.nch;
+    double *frames = malloc(n * nch * sizeof *frames);
+    e->spec = malloc(bins * nch * sizeof *e->spec);
+    if (!frames || !e->spec) {
+        free(frames);
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", e->path);
+    }
+    gr_rec_reader *r = gr_rec_reader_open(&e->rec);
+    size_t total = 0, got = 0;
+    if (!r)
+        rc = GR_EIO;
+    while (rc == GR_OK && total < n
+           && (rc = gr_rec_reader_read(r, frames + total * nch, n - total, &got)) == GR_OK && got)
+        total += got;
+    gr_rec_reader_close(r);
+    for (size_t c = 0; c < nch && rc == GR_OK; c++) {
+        gr_spectrum_cfg sc = {.fs_hz = e->rec.fs_hz, .nfft = n, .overlap = 0.0};
+        gr_spectrum *sp = gr_spectrum_create(&sc);
+        rc = sp ? gr_spectrum_push(sp, frames + c, n, nch) : GR_EINVAL;
+        if (rc == GR_OK)
+            rc = gr_spectrum_result(sp, GR_SPEC_AMP_PEAK, e->spec + c * bins, bins);
+        gr_spectrum_destroy(sp);
+        gr_harmonics_cfg hc = {e->mesh, e->shaft, EXAMPLE_ORDERS, 1, 0.01, e->rec.fs_hz / 2.0};
+        if (rc == GR_OK)
+            rc = gr_harmonics_find(e->spec + c * bins, bins, e->df, &hc, &e->h[c]);
+    }
+    free(frames);
+    return rc;
+}
+
+static int
+analyse(const gr_recording *rec, double mesh_hz, double shaft_hz, gr_analysis **out)
+{
+    gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(mesh_hz, shaft_hz);
+    return gr_analysis_run(rec, &cfg, out);
+}
+
+/* Simulate, analyse and compare one setup (prepared); its simulated recording goes to
+ * simdir. */
+static int
+run_setup(setup *s, const char *simdir)
+{
+    gr_vsensor_cfg o = {.config = s->gear, .outdir = simdir};
+    memcpy(o.hash, s->hash, sizeof o.hash);
+    snprintf(o.command, sizeof o.command, "gearrig report (simulate %s --condition %s)",
+             s->gear, s->condition);
+    int rc = gr_vsensor_simulate(&s->gs, &o, s->condition, &s->sim);
+    if (rc == GR_OK)
+        s->rec_sim = s->sim.rec;
+    if (rc == GR_OK)
+        rc = analyse(&s->rec_sim, s->mesh_hz, s->mesh_hz / s->gs.spec.pinion.teeth, &s->an_sim);
+    if (rc == GR_OK)
+        rc = analyse(&s->rec_test, s->mesh_hz, s->mesh_hz / s->gs.spec.pinion.teeth, &s->an_test);
+    if (rc == GR_OK)
+        rc = gr_compare(&s->rec_sim, gr_analysis_get(s->an_sim), &s->rec_test,
+                        gr_analysis_get(s->an_test), &s->cmp);
+    return rc;
+}
+
+/* Everything of the report into the folder tmp, which will become dest. */
+static int
+build(session *ss, const char *tmp, const char *dest, const char *command, gr_json *root)
+{
+    char simdir[4200];
+    snprintf(simdir, sizeof simdir, "%s/sim", tmp);
+    int rc = GR_OK;
+    if (mkdir(simdir, 0777) != 0)
+        rc = gr_error(GR_EIO, "cannot create (%s): '%s/sim'", strerror(errno), dest);
+    for (size_t i = 0; i < ss->n && rc == GR_OK; i++) {
+        setup *s = &ss->s[i];
+        rc = run_setup(s, simdir);
+        if (rc != GR_OK) {
+            gr_error_prefix(rc, "%s [%s]", ss->path, s->label);
+            break;
+        }
+        ss->synthetic = ss->synthetic || s->rec_test.provenance == GR_PROVENANCE_SYNTHETIC;
+        char slug[96];
+        report_setup_slug(s, slug, sizeof slug);
+        rc = report_spectra(tmp, s, slug);
+        if (rc == GR_OK)
+            rc = report_time_figure(tmp, s, slug, &s->has_time);
+    }
+    for (size_t i = 0; i < ss->nex && rc == GR_OK; i++) {
+        rc = run_example(&ss->ex[i]);
+        if (rc == GR_OK)
+            rc = report_example_figure(tmp, &ss->ex[i], i);
+        if (rc != GR_OK)
+            gr_error_prefix(rc, "%s [%s]", ss->path, ss->ex[i].label);
+    }
+    if (rc == GR_OK && ss->sw && (rc = run_sweeps(ss, tmp)) != GR_OK)
+        gr_error_prefix(rc, "%s", ss->sweeps_path);
+    if (rc == GR_OK)
+        rc = report_bars_figure(tmp, ss);
+    if (rc == GR_OK) {
+        report_summary(root, ss, command, tmp, dest);
+        report_claims(root, ss);
+        rc = report_write_summary(tmp, root);
+    }
+    if (rc == GR_OK)
+        rc = report_write_html(tmp, ss, command);
+    return rc;
+}
+
+/* The destination may be replaced only when it is absent, empty, or a previous report that
+ * holds no input of the session: the move into place removes the old folder whole. */
+static int
+check_dest(const session *ss, const char *dest)
+{
+    const char *in[1 + 3 * MAX_SETUPS + 2 * MAX_EXAMPLES + 2 + MAX_DESIGNS];
+    size_t n = gr_session_inputs(ss, in, sizeof in / sizeof in[0]);
+    return gr_replace_check(dest, in, n);
+}
+
+int
+gr_report_run(gr_session *ss, const gr_report_cfg *cfg, gr_report *out)
+{
+    memset(out, 0, sizeof *out);
+    char dest[2048], tmp[2100];
+    int len = cfg->dest ? snprintf(dest, sizeof dest, "%s", cfg->dest)
+                        : snprintf(dest, sizeof dest, "reports/%s", ss->name);
+    if (len < 0 || (size_t)len >= sizeof dest)
+        return gr_error(GR_EINVAL, "the report folder's name is too long: '%s'", dest);
+    /* "out/" is "out": rename() would otherwise be asked to move out/ into itself. */
+    for (size_t n = strlen(dest); n > 1 && dest[n - 1] == '/'; n--)
+        dest[n - 1] = '\0';
+    const char *command = cfg->command ? cfg->command : "";
+    int rc = check_dest(ss, dest);
+    /* The default destination's folder, reports/, is made where there is none. */
+    if (rc == GR_OK && !cfg->dest && mkdir("reports", 0777) != 0 && errno != EEXIST)
+        rc = gr_error(GR_EIO, "cannot create the reports folder (%s): '%s'", strerror(errno),
+                      "reports");
+    if (rc == GR_OK)
+        rc = gr_replace_begin(dest, tmp, sizeof tmp);
+    if (rc != GR_OK)
+        return rc;
+    out->summary = gr_json_object();
+    rc = build(ss, tmp, dest, command, out->summary);
+    /* Checked again: the folder may have changed in the minutes the report took. */
+    if (rc == GR_OK)
+        rc = check_dest(ss, dest);
+    if (rc == GR_OK)
+        rc = gr_replace_commit(tmp, dest);
+    else
+        gr_replace_abort(tmp);
+    if (rc == GR_OK && !(out->dest = strdup(dest)))
+        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", dest);
+    out->title = ss->title;
+    out->synthetic = ss->synthetic;
+    out->nsetups = ss->n;
+    out->nclaims = ss->ncr;
+    for (size_t i = 0; i < ss->ncr; i++)
+        out->claims_differ += ss->cr[i].verdict != ss->cr[i].expect;
+    return rc;
+}
+
+void
+gr_report_free(gr_report *r)
+{
+    gr_json_free(r->summary);
+    free(r->dest);
+    r->summary = NULL;
+    r->dest = NULL;
+}
