@@ -455,11 +455,80 @@ test_bad_sampling_settings_are_refused(void **state)
     gr_flow_destroy(f);
 }
 
+/* ---- dense sampling beside the Poincare samples (`gearrig orbit`) ---- */
+
+typedef struct {
+    double t[4096], x[4096];
+    size_t n;
+} dense_rec;
+
+static int
+dense_keep(double t, const double *y, void *ctx)
+{
+    dense_rec *r = ctx;
+    if (r->n >= 4096)
+        return GR_EINVAL;
+    r->t[r->n] = t;
+    r->x[r->n++] = y[0];
+    return GR_OK;
+}
+
+/* With 4 dense samples a period the dense stops are the sampler's own quarter stops, so
+ * the Poincare samples and their extent (the tolerance scale) are those of gr_poincare_run
+ * bit for bit; with 6 the stops differ, and the samples and the extent (measured at the
+ * same quarters) agree to the integrator's accuracy (1e-7, as everywhere in this file;
+ * 2e-8 measured). Either way
+ * the record holds whole periods, in order, at t1 + (k + j / per) T exactly, and its
+ * sample j = 0 of each period is the Poincare sample. */
+static void
+test_dense_sampling_keeps_the_poincare_samples_and_their_tolerance(void **state)
+{
+    (void)state;
+    linosc o = {0.1, 1.0, 1.3, 1.0};
+    gr_system sys = linosc_system(&o);
+    const double y0[2] = {0.0, 0.0}, T = sys.period;
+    gr_poincare_cfg cfg = {.transient_periods = 150, .sample_periods = 40};
+    assert_int_equal(gr_poincare_cfg_check(&cfg), GR_OK);
+    gr_poincare ref;
+    gr_flow *f = gr_flow_create(&sys, &o, 0.0, y0);
+    assert_int_equal(gr_poincare_run(f, T, &cfg, &ref), GR_OK);
+    gr_flow_destroy(f);
+    const long pers[2] = {4, 6};
+    for (int c = 0; c < 2; c++) {
+        static dense_rec r;
+        r.n = 0;
+        gr_poincare_dense d = {.per_period = pers[c], .sample = dense_keep, .ctx = &r};
+        gr_poincare p;
+        f = gr_flow_create(&sys, &o, 0.0, y0);
+        assert_int_equal(gr_poincare_run_dense(f, T, &cfg, &d, &p), GR_OK);
+        gr_flow_destroy(f);
+        assert_int_equal(r.n, (size_t)(cfg.sample_periods * pers[c]));
+        assert_int_equal(p.count, ref.count);
+        double t1 = 150 * T, tol = c == 0 ? 0.0 : 1e-7; /* 1e-7: see the file's head */
+        for (size_t i = 0; i < r.n; i++) {
+            size_t k = i / (size_t)pers[c], j = i % (size_t)pers[c];
+            assert_true(r.t[i] == t1 + ((double)k + (double)j / (double)pers[c]) * T
+                        || (j == 0 && r.t[i] == t1 + (double)k * T));
+            if (j == 0)
+                assert_true(r.x[i] == p.pts[k * 2]);
+        }
+        for (size_t k = 0; k < p.count * 2; k++)
+            tu_assert_near(p.pts[k], ref.pts[k], tol);
+        for (size_t i = 0; i < 2; i++) {
+            tu_assert_near(p.extent[i], ref.extent[i], tol);
+            tu_assert_near(p.peak[i], ref.peak[i], tol);
+        }
+        gr_poincare_free(&p);
+    }
+    gr_poincare_free(&ref);
+}
+
 int
 main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_forced_linear_oscillator_is_period_one_at_the_closed_form_point),
+        cmocka_unit_test(test_dense_sampling_keeps_the_poincare_samples_and_their_tolerance),
         cmocka_unit_test(test_too_short_a_transient_is_reported_unsettled),
         cmocka_unit_test(test_square_wave_forcing_through_breaks_reaches_the_closed_form_point),
         cmocka_unit_test(test_logistic_flow_is_period_two_at_the_closed_form_pair),

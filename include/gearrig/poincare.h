@@ -148,6 +148,22 @@ int gr_poincare_cfg_check(gr_poincare_cfg *cfg);
  * into *out (allocated here; free with gr_poincare_free). The flow is left at the last
  * sample (the last row of pts), where the next point of a sweep continues. */
 int gr_poincare_run(gr_flow *f, double period, const gr_poincare_cfg *cfg, gr_poincare *out);
+
+/* The same run with dense samples beside the Poincare ones, for a close look at one point
+ * (`gearrig orbit`: time history, phase portrait, spectrum): per_period samples a period at
+ * t1 + (k + j / per_period) T, j = 0 being the Poincare sample k, over sample_periods
+ * whole periods (the record goes on per_period - 1 samples past the last Poincare sample,
+ * where the flow is then left). sample(t, y, ctx) is called at each in time order; its
+ * error stops the run. The Poincare samples, their extent and so the classification's
+ * tolerances are those gr_poincare_run gives on the same flow. */
+typedef struct {
+    long per_period; /* >= 1 */
+    int (*sample)(double t, const double *y, void *ctx);
+    void *ctx;
+} gr_poincare_dense;
+
+int gr_poincare_run_dense(gr_flow *f, double period, const gr_poincare_cfg *cfg,
+                          const gr_poincare_dense *dense, gr_poincare *out);
 void gr_poincare_free(gr_poincare *p);
 
 /* Classify samples. lambda_per_period / lambda_se_per_period: the largest Lyapunov

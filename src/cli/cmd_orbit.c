@@ -5,6 +5,8 @@
  * phase portrait (DTE against its rate), the Poincare map (the state once per period) and
  * the spectrum of the DTE in mesh orders (Hann window, amplitude-corrected). CSV files and
  * PNG/SVG plots go to DIR; the paper reads each bifurcation diagram with these (Figs. 11-19).
+ * The record is taken by the sweep's own Poincare sampler (gr_poincare_run_dense), so that
+ * its samples are classified with the very tolerances a sweep point would have.
  */
 #include "cli.h"
 #include "options.h"
@@ -95,40 +97,85 @@ orbit_free(orbit *o)
 
 #define PSTRIDE (2 + GR_DYN_NSTATE)
 
+/* Each dense sample of the run: the DTE and its rate, and at each Poincare sample (the
+ * first of its period) the state. */
+typedef struct {
+    const gr_gearsys_model *m;
+    orbit *o;
+    size_t i, per;
+} sampler;
+
 static int
-run(gr_gearsys_model *m, long transient, long periods, long per, orbit *o)
+on_sample(double tau, const double *y, void *ctx)
+{
+    sampler *s = ctx;
+    orbit *o = s->o;
+    if (s->i >= o->n)
+        return gr_error(GR_EINVAL, "more samples than the record holds: '%zu'", s->i);
+    o->tau[s->i] = tau;
+    o->dte[s->i] = gr_gearsys_dte(&s->m->g, tau, y, &o->rate[s->i]);
+    if (s->i % s->per == 0) {
+        double *p = o->poincare + (s->i / s->per) * PSTRIDE;
+        p[0] = o->dte[s->i];
+        p[1] = o->rate[s->i];
+        memcpy(p + 2, y, GR_DYN_NSTATE * sizeof *y);
+    }
+    s->i++;
+    return GR_OK;
+}
+
+/* The record through the sweep's own Poincare sampler (poincare.h), with `per` dense
+ * samples a period beside it, so that the samples, their extent and the same-point
+ * tolerance are those a sweep point of the same settings has; then classified alike. */
+static int
+run(gr_gearsys_model *m, long transient, long periods, long per, orbit *o, gr_class *cls)
 {
     double y[GR_DYN_NSTATE];
     gr_gearsys_start(&m->g, y);
-    double T = gr_system_period(&m->sys, &m->g);
-    gr_flow *f = gr_flow_create(&m->sys, &m->g, 0.0, y);
-    if (!f)
-        return GR_ESOLVER;
-    int rc = gr_flow_advance(f, (double)transient * T, y);
     o->n = (size_t)(periods * per);
     o->nper = (size_t)periods;
     o->tau = malloc(o->n * sizeof(double));
     o->dte = malloc(o->n * sizeof(double));
     o->rate = malloc(o->n * sizeof(double));
     o->poincare = malloc(o->nper * PSTRIDE * sizeof(double));
-    if (rc == GR_OK && (!o->tau || !o->dte || !o->rate || !o->poincare))
-        rc = gr_error(GR_ENOMEM, "out of memory for %zu samples: '%s'", o->n, "orbit");
-    double t0 = (double)transient * T;
-    for (size_t i = 0; i < o->n && rc == GR_OK; i++) {
-        /* Sample i at t0 + i T / per, computed from i (never accumulated). */
-        double tau = t0 + (double)i * T / (double)per;
-        if (i > 0)
-            rc = gr_flow_advance(f, tau, y);
-        o->tau[i] = tau;
-        o->dte[i] = gr_gearsys_dte(&m->g, tau, y, &o->rate[i]);
-        if (i % (size_t)per == 0) {
-            double *p = o->poincare + (i / (size_t)per) * PSTRIDE;
-            p[0] = o->dte[i];
-            p[1] = o->rate[i];
-            memcpy(p + 2, y, sizeof y);
-        }
-    }
+    if (!o->tau || !o->dte || !o->rate || !o->poincare)
+        return gr_error(GR_ENOMEM, "out of memory for %zu samples: '%s'", o->n, "orbit");
+    gr_poincare_cfg pc = {.transient_periods = transient, .sample_periods = periods};
+    int rc = gr_poincare_cfg_check(&pc); /* periods >= 2 period_max: checked with the options */
+    gr_flow *f = rc == GR_OK ? gr_flow_create(&m->sys, &m->g, 0.0, y) : NULL;
+    if (rc == GR_OK && !f)
+        rc = GR_ESOLVER;
+    sampler s = {m, o, 0, (size_t)per};
+    gr_poincare_dense dense = {.per_period = per, .sample = on_sample, .ctx = &s};
+    gr_poincare pts = {0};
+    if (rc == GR_OK)
+        rc = gr_poincare_run_dense(f, gr_system_period(&m->sys, &m->g), &pc, &dense, &pts);
+    if (rc == GR_OK)
+        rc = gr_classify(&pts, &m->sys, &pc, NAN, NAN, cls);
+    gr_poincare_free(&pts);
     gr_flow_destroy(f);
+    return rc;
+}
+
+/* The spectrum of the DTE over the whole record: one block, Hann, amplitude-corrected, in
+ * mesh orders (fs in samples per mesh period). */
+static int
+dte_spectrum(const orbit *o, double per, double d_order, double **spec, double **order,
+             size_t *nbins)
+{
+    gr_spectrum_cfg sc = {.fs_hz = per, .nfft = o->n, .overlap = 0.0};
+    gr_spectrum *s = gr_spectrum_create(&sc);
+    int rc = s ? gr_spectrum_push(s, o->dte, o->n, 1) : GR_EINVAL;
+    *nbins = s ? gr_spectrum_bins(s) : 0;
+    *spec = malloc(*nbins * sizeof **spec);
+    *order = malloc(*nbins * sizeof **order);
+    if (rc == GR_OK && (!*spec || !*order))
+        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", "orbit");
+    if (rc == GR_OK)
+        rc = gr_spectrum_result(s, GR_SPEC_AMP_PEAK, *spec, *nbins);
+    for (size_t k = 0; rc == GR_OK && k < *nbins; k++)
+        (*order)[k] = (double)k * d_order;
+    gr_spectrum_destroy(s);
     return rc;
 }
 
@@ -232,152 +279,106 @@ plots(const char *dir, const char *title, const orbit *o, const double *order,
     return rc;
 }
 
+/* The model at the point asked for: CLI_EXIT_OK, or the exit status (m closed). */
+static int
+open_model(const options *o, const char *config, gr_gearsys_param which, gr_gearsys_model *m)
+{
+    if (gr_gearsys_model_open(config, which, NAN, !o->hold_torque, m) != GR_OK)
+        return cli_fail();
+    if (!isnan(o->omega) && gr_gearsys_set(&m->g, GR_GEARSYS_SPEED, o->omega) != GR_OK) {
+        gr_gearsys_model_close(m);
+        return cli_usage_error("orbit", "--omega: %s", gr_errmsg());
+    }
+    if (gr_gearsys_set(&m->g, which, o->value) != GR_OK) {
+        gr_gearsys_model_close(m);
+        return cli_usage_error("orbit", "--value: %s", gr_errmsg());
+    }
+    return CLI_EXIT_OK;
+}
+
+/* The summary on stdout: one JSON document or one line. */
+static int
+print_result(const options *o, const gr_gearsys_model *m, const char *title, const orbit *r,
+             const gr_class *cls)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < r->n; i++) {
+        lo = fmin(lo, r->dte[i]);
+        hi = fmax(hi, r->dte[i]);
+    }
+    if (!o->json) {
+        printf("%s: %s, period %d; DTE %.6f to %.6f b_c over %ld mesh periods -> %s/\n", title,
+               gr_motion_name(cls->motion), cls->period, lo, hi, o->periods, o->dir);
+        return GR_OK;
+    }
+    gr_json *root = gr_json_object();
+    gr_json_add_string(root, "design", m->gs.name);
+    gr_json_add_string(root, "param", o->param);
+    gr_json_add_number(root, "value", o->value);
+    gr_json_add_number(root, "omega", gr_gearsys_get(&m->g, GR_GEARSYS_SPEED));
+    gr_json_add_string(root, "class", gr_motion_name(cls->motion));
+    gr_json_add_int(root, "period", cls->period);
+    gr_json_add_number(root, "dte_bar_min", lo);
+    gr_json_add_number(root, "dte_bar_max", hi);
+    gr_json_add_int(root, "periods", o->periods);
+    gr_json_add_int(root, "samples", (long)r->n);
+    gr_json_add_string(root, "output", o->dir);
+    int rc = gr_json_write(root, stdout);
+    gr_json_free(root);
+    return rc;
+}
+
 int
 cmd_orbit(int argc, char **argv)
 {
-    options opt = {.dir = ".", .value = NAN, .omega = NAN, .transient = 300, .periods = 128,
-                   .per = 64};
-    int first, bad = cli_opts_parse(&orbit_cmd, argc, argv, &opt, &first);
+    options o = {.dir = ".", .value = NAN, .omega = NAN, .transient = 300, .periods = 128,
+                 .per = 64};
+    int first, bad = cli_opts_parse(&orbit_cmd, argc, argv, &o, &first);
     if (bad != CLI_OPTS_GO)
         return bad;
-    if (argc - first != 1 || !opt.param || isnan(opt.value))
+    if (argc - first != 1 || !o.param || isnan(o.value))
         return usage(CLI_EXIT_USAGE);
-    if (opt.periods * opt.per > 10000000L)
+    if (o.periods * o.per > 10000000L)
         return cli_usage_error("orbit", "--periods times --per-period must be at most 1e7 "
-                               "samples: '%ld'", opt.per);
-    const char *param = opt.param, *dir = opt.dir;
-    double value = opt.value, omega = opt.omega;
-    double transient = (double)opt.transient, periods = (double)opt.periods;
-    double per = (double)opt.per;
-    bool json = opt.json, hold_torque = opt.hold_torque;
+                               "samples: '%ld'", o.per);
     gr_gearsys_param which;
-    if (gr_gearsys_param_parse(param, &which) != GR_OK)
+    if (gr_gearsys_param_parse(o.param, &which) != GR_OK)
         return cli_usage_error("orbit", "%s", gr_errmsg());
-    if (which == GR_GEARSYS_SPEED && !isnan(omega))
+    if (which == GR_GEARSYS_SPEED && !isnan(o.omega))
         return cli_usage_error("orbit", "--omega sets the base speed; with --param speed, "
-                               "--value is Omega: '%g'", omega);
-    struct stat st;
-    if (stat(dir, &st) != 0) {
-        gr_error(GR_EIO, "output folder does not exist: '%s'", dir);
-        return cli_fail();
-    }
-    if (!S_ISDIR(st.st_mode)) {
-        gr_error(GR_EIO, "output is not a folder: '%s'", dir);
+                               "--value is Omega: '%g'", o.omega);
+    struct stat sb;
+    if (stat(o.dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        gr_error(GR_EIO, "output %s: '%s'", stat(o.dir, &sb) != 0 ? "folder does not exist"
+                 : "is not a folder", o.dir);
         return cli_fail();
     }
     gr_gearsys_model m;
-    if (gr_gearsys_model_open(argv[first], which, NAN, !hold_torque, &m) != GR_OK)
-        return cli_fail();
-    if (!isnan(omega) && gr_gearsys_set(&m.g, GR_GEARSYS_SPEED, omega) != GR_OK) {
-        gr_gearsys_model_close(&m);
-        return cli_usage_error("orbit", "--omega: %s", gr_errmsg());
-    }
-    if (gr_gearsys_set(&m.g, which, value) != GR_OK) {
-        gr_gearsys_model_close(&m);
-        return cli_usage_error("orbit", "--value: %s", gr_errmsg());
-    }
-    int rc = GR_OK;
-    orbit o = {0};
-    if (rc == GR_OK)
-        rc = run(&m, (long)transient, (long)periods, (long)per, &o);
-    /* Spectrum of the DTE over the whole record: one block, Hann, amplitude-corrected. */
-    double *spec = NULL, *order = NULL;
-    size_t nbins = 0;
-    double d_order = 1.0 / periods;
-    if (rc == GR_OK) {
-        gr_spectrum_cfg sc = {.fs_hz = per, .nfft = o.n, .overlap = 0.0};
-        gr_spectrum *s = gr_spectrum_create(&sc); /* fs in samples per mesh period */
-        if (!s)
-            rc = GR_EINVAL;
-        if (rc == GR_OK)
-            rc = gr_spectrum_push(s, o.dte, o.n, 1);
-        nbins = s ? gr_spectrum_bins(s) : 0;
-        spec = malloc(nbins * sizeof *spec);
-        order = malloc(nbins * sizeof *order);
-        if (rc == GR_OK && (!spec || !order))
-            rc = gr_error(GR_ENOMEM, "out of memory: '%s'", "orbit");
-        if (rc == GR_OK)
-            rc = gr_spectrum_result(s, GR_SPEC_AMP_PEAK, spec, nbins);
-        for (size_t k = 0; rc == GR_OK && k < nbins; k++)
-            order[k] = (double)k * d_order;
-        gr_spectrum_destroy(s);
-    }
-    gr_poincare pts = {0};
+    int st = open_model(&o, argv[first], which, &m);
+    if (st != CLI_EXIT_OK)
+        return st;
+    orbit r = {0};
     gr_class cls = {0};
-    if (rc == GR_OK) {
-        /* Classify the Poincare samples of the record with the sweep's rules. */
-        pts.n = GR_DYN_NSTATE;
-        pts.count = o.nper;
-        pts.period = gr_system_period(&m.sys, &m.g);
-        pts.t_first = o.tau[0];
-        pts.pts = malloc(o.nper * GR_DYN_NSTATE * sizeof(double));
-        pts.extent = calloc(GR_DYN_NSTATE, sizeof(double));
-        pts.peak = calloc(GR_DYN_NSTATE, sizeof(double));
-        if (!pts.pts || !pts.extent || !pts.peak)
-            rc = gr_error(GR_ENOMEM, "out of memory: '%s'", "orbit");
-        for (size_t k = 0; rc == GR_OK && k < o.nper; k++)
-            memcpy(pts.pts + k * GR_DYN_NSTATE, o.poincare + k * PSTRIDE + 2,
-                   GR_DYN_NSTATE * sizeof(double));
-        gr_poincare_cfg pc = {.transient_periods = (long)transient,
-                              .sample_periods = (long)periods};
-        if (rc == GR_OK) { /* o.nper >= 2 period_max: checked with the options */
-            /* The extent of each state over the record scales the same-point tolerance. */
-            for (size_t j = 0; j < GR_DYN_NSTATE; j++) {
-                double lo = INFINITY, hi = -INFINITY;
-                for (size_t k = 0; k < o.nper; k++) {
-                    lo = fmin(lo, pts.pts[k * GR_DYN_NSTATE + j]);
-                    hi = fmax(hi, pts.pts[k * GR_DYN_NSTATE + j]);
-                }
-                pts.extent[j] = hi - lo;
-                pts.peak[j] = fmax(fabs(lo), fabs(hi));
-            }
-            rc = gr_poincare_cfg_check(&pc);
-            if (rc == GR_OK)
-                rc = gr_classify(&pts, &m.sys, &pc, NAN, NAN, &cls);
-        }
-    }
+    int rc = run(&m, o.transient, o.periods, o.per, &r, &cls);
+    double *spec = NULL, *order = NULL, d_order = 1.0 / (double)o.periods;
+    size_t nbins = 0;
+    if (rc == GR_OK)
+        rc = dte_spectrum(&r, (double)o.per, d_order, &spec, &order, &nbins);
     char title[256];
     if (which == GR_GEARSYS_SPEED)
-        snprintf(title, sizeof title, "%s, Omega = %g", m.gs.name, value);
+        snprintf(title, sizeof title, "%s, Omega = %g", m.gs.name, o.value);
     else
         snprintf(title, sizeof title, "%s, %s = %g (Omega %.4g)", m.gs.name,
-                 gr_gearsys_param_label(which), value, gr_gearsys_get(&m.g, GR_GEARSYS_SPEED));
+                 gr_gearsys_param_label(which), o.value, gr_gearsys_get(&m.g, GR_GEARSYS_SPEED));
     if (rc == GR_OK)
-        rc = write_csvs(dir, &m, &o, spec, nbins, d_order);
+        rc = write_csvs(o.dir, &m, &r, spec, nbins, d_order);
     if (rc == GR_OK)
-        rc = plots(dir, title, &o, order, spec, nbins);
-    if (rc == GR_OK) {
-        double lo = INFINITY, hi = -INFINITY;
-        for (size_t i = 0; i < o.n; i++) {
-            lo = fmin(lo, o.dte[i]);
-            hi = fmax(hi, o.dte[i]);
-        }
-        if (json) {
-            gr_json *root = gr_json_object();
-            gr_json_add_string(root, "design", m.gs.name);
-            gr_json_add_string(root, "param", param);
-            gr_json_add_number(root, "value", value);
-            gr_json_add_number(root, "omega", gr_gearsys_get(&m.g, GR_GEARSYS_SPEED));
-            gr_json_add_string(root, "class", gr_motion_name(cls.motion));
-            gr_json_add_int(root, "period", cls.period);
-            gr_json_add_number(root, "dte_bar_min", lo);
-            gr_json_add_number(root, "dte_bar_max", hi);
-            gr_json_add_int(root, "periods", (long)periods);
-            gr_json_add_int(root, "samples", (long)o.n);
-            gr_json_add_string(root, "output", dir);
-            rc = gr_json_write(root, stdout);
-            gr_json_free(root);
-        } else {
-            printf("%s: %s, period %d; DTE %.6f to %.6f b_c over %ld mesh periods -> %s/\n",
-                   title, gr_motion_name(cls.motion), cls.period, lo, hi, (long)periods, dir);
-        }
-    }
-    free(pts.pts);
-    free(pts.extent);
-    free(pts.peak);
+        rc = plots(o.dir, title, &r, order, spec, nbins);
+    if (rc == GR_OK)
+        rc = print_result(&o, &m, title, &r, &cls);
     free(spec);
     free(order);
-    orbit_free(&o);
+    orbit_free(&r);
     gr_gearsys_model_close(&m);
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

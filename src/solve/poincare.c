@@ -244,8 +244,58 @@ widen(double *lo, double *hi, const double *y, size_t n)
     }
 }
 
+/* The stops inside period k - 1 (k >= 1, before the sample at t1 + k T): the quarters
+ * that measure the extent, merged with the dense samples j / per_period (a stop that is
+ * both is made once). Quarter times are computed as without dense sampling, so that a
+ * sweep's numbers do not depend on whether dense sampling exists. */
+static int
+stops_inside(gr_flow *f, double t1, double period, size_t k, const gr_poincare_dense *dense,
+             double *lo, double *hi, double *y)
+{
+    const size_t n = f->sys->n;
+    long per = dense ? dense->per_period : 4, j = 1;
+    int q = 1, rc = GR_OK;
+    while (rc == GR_OK && (q < 4 || (dense && j < per))) {
+        /* compare j / per with q / 4 exactly: j * 4 against q * per */
+        bool quarter = q < 4 && (!dense || j >= per || (long)q * per <= j * 4);
+        bool sample = dense && j < per && (q >= 4 || j * 4 <= (long)q * per);
+        double frac = quarter ? q / 4.0 : (double)j / (double)per;
+        rc = gr_flow_advance(f, t1 + ((double)(k - 1) + frac) * period, y);
+        if (rc == GR_OK && quarter)
+            widen(lo, hi, y, n);
+        if (rc == GR_OK && sample)
+            rc = dense->sample(gr_flow_time(f), y, dense->ctx);
+        q += quarter;
+        j += sample;
+    }
+    return rc;
+}
+
+/* With dense sampling: the period after the last sample, so that the record holds whole
+ * periods. */
+static int
+dense_tail(gr_flow *f, double t1, double period, size_t m, const gr_poincare_dense *dense,
+           double *y)
+{
+    int rc = GR_OK;
+    for (long j = 1; j < dense->per_period && rc == GR_OK; j++) {
+        rc = gr_flow_advance(f, t1 + ((double)(m - 1) + (double)j / (double)dense->per_period)
+                                         * period, y);
+        if (rc == GR_OK)
+            rc = dense->sample(gr_flow_time(f), y, dense->ctx);
+    }
+    return rc;
+}
+
 int
 gr_poincare_run(gr_flow *f, double period, const gr_poincare_cfg *cfg, gr_poincare *out)
+{
+    return gr_poincare_run_dense(f, period, cfg, NULL, out);
+}
+
+int
+gr_poincare_run_dense(gr_flow *f, double period, const gr_poincare_cfg *cfg,
+                      const gr_poincare_dense *dense, gr_poincare *out)
 {
     const size_t n = f->sys->n;
     memset(out, 0, sizeof *out);
@@ -254,6 +304,9 @@ gr_poincare_run(gr_flow *f, double period, const gr_poincare_cfg *cfg, gr_poinca
     if (cfg->sample_periods < 1 || cfg->transient_periods < 0)
         return gr_error(GR_EINVAL, "sample periods must be positive and transient periods not "
                         "negative: '%ld'", cfg->sample_periods);
+    if (dense && (dense->per_period < 1 || !dense->sample))
+        return gr_error(GR_EINVAL, "dense sampling needs samples per period and a callback: "
+                        "'%ld'", dense->per_period);
     const size_t m = (size_t)cfg->sample_periods;
     out->n = n;
     out->period = period;
@@ -283,17 +336,18 @@ gr_poincare_run(gr_flow *f, double period, const gr_poincare_cfg *cfg, gr_poinca
         if (k > 0) {
             /* Three stops inside the period measure the orbit's extent, which sets the
              * scale of the same-point tolerance (a period-1 orbit has one sample). */
-            for (int q = 1; q < 4 && rc == GR_OK; q++) {
-                rc = gr_flow_advance(f, t1 + ((double)(k - 1) + q / 4.0) * period, y);
-                widen(lo, hi, y, n);
-            }
+            rc = stops_inside(f, t1, period, k, dense, lo, hi, y);
             if (rc == GR_OK)
                 rc = gr_flow_advance(f, t1 + (double)k * period, y);
         }
+        if (rc == GR_OK && dense)
+            rc = dense->sample(gr_flow_time(f), y, dense->ctx);
         widen(lo, hi, y, n);
         memcpy(out->pts + k * n, y, n * sizeof *y);
         out->count = k + 1;
     }
+    if (rc == GR_OK && dense)
+        rc = dense_tail(f, t1, period, m, dense, y);
     for (size_t i = 0; i < n; i++) {
         out->extent[i] = hi[i] - lo[i];
         out->peak[i] = fmax(fabs(hi[i]), fabs(lo[i]));
