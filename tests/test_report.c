@@ -310,6 +310,43 @@ test_report_refuses_a_folder_that_holds_an_input_of_the_session(void **state)
     tu_rmdir(dir);
 }
 
+/* #18 item 6: the gear config named by a test sidecar's `gear =` line is an input too. A
+ * previous report holding that config (the sidecar elsewhere, pointing into the report) is
+ * refused before anything is computed, and the config survives. Before the fix the report
+ * ran, replaced the folder and deleted the config. */
+static void
+test_report_refuses_a_folder_that_holds_the_gear_config_of_a_test_sidecar(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    char cwd[512], out[600], gear[700], side[700], text[2000], su[2000], want[1600];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    snprintf(out, sizeof out, "%s/rep", dir);
+    assert_int_equal(mkdir(out, 0755), 0);
+    tu_write(tu_path(dir, "rep/summary.json"), "{\"generated_by\": \"gearrig 0.1.0\"}");
+    char *g = tu_read("configs/gmbp.ini");
+    assert_non_null(g);
+    snprintf(gear, sizeof gear, "%s/rep/gmbp.ini", dir);
+    tu_write(gear, g);
+    /* The rig stand-in's sidecar, its recording named absolutely, its gear in rep/. */
+    snprintf(text, sizeof text, "[recording]\nfile = %s/rigdata/gmbp-1.wav\nprovenance = "
+             "synthetic\nsource = test\nfs_hz = 4096\ngear = rep/gmbp.ini\ncondition = 1\n"
+             "[channel.4]\nname = wheel-y\nlocation = output-bearing-cover\ndirection = y\n"
+             "unit = m/s^2\nscale = 490.33249999999998\n", cwd);
+    snprintf(side, sizeof side, "%s/test.ini", dir);
+    tu_write(side, text);
+    setup_text(su, sizeof su, 1, "gmbp", NULL, side);
+    write_session(tu_path(dir, "s.ini"), "", su);
+    snprintf(want, sizeof want, "holds an input of the session (%s): '%s'", gear, out);
+    assert_refused(dir, tu_path(dir, "s.ini"), out, want);
+    char *after = tu_read(gear);
+    assert_non_null(after);
+    assert_string_equal(after, g);
+    free(after);
+    free(g);
+    tu_rmdir(dir);
+}
+
 static void
 test_two_setups_of_one_design_and_condition_are_refused_naming_the_line(void **state)
 {
@@ -448,6 +485,7 @@ main(void)
         cmocka_unit_test(test_changing_the_data_flips_the_verdict_and_the_exit_status),
         cmocka_unit_test(test_report_refuses_to_replace_a_file_or_a_folder_that_is_not_a_report),
         cmocka_unit_test(test_report_refuses_a_folder_that_holds_an_input_of_the_session),
+        cmocka_unit_test(test_report_refuses_a_folder_that_holds_the_gear_config_of_a_test_sidecar),
         cmocka_unit_test(test_two_setups_of_one_design_and_condition_are_refused_naming_the_line),
         cmocka_unit_test(test_a_missing_input_is_refused_before_computing_naming_the_session_line),
         cmocka_unit_test(

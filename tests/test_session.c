@@ -48,11 +48,12 @@ test_a_session_names_its_inputs_and_refuses_a_missing_one_with_its_line(void **s
     assert_int_equal(gr_session_load(tu_path(dir, "s.ini"), &s), GR_OK);
     assert_string_equal(gr_session_name(s), "one");
     const char *in[8];
-    assert_int_equal(gr_session_inputs(s, in, 8), 4);
+    assert_int_equal(gr_session_inputs(s, in, 8), 5);
     assert_non_null(strstr(in[0], "/s.ini"));
     assert_non_null(strstr(in[1], "/configs/gmbp.ini"));
     assert_non_null(strstr(in[2], "/rigdata/gmbp-1.ini"));
     assert_non_null(strstr(in[3], "/rigdata/gmbp-1.wav"));
+    assert_non_null(strstr(in[4], "/configs/gmbp.ini")); /* the sidecar's gear = line */
     gr_session_free(s);
     tu_rmdir(dir);
 }

@@ -39,9 +39,10 @@ void gr_session_free(gr_session *s); /* NULL is a no-op */
 const char *gr_session_name(const gr_session *s);
 
 /* The files the session reads, in the order a refusal names them: the session file, per
- * setup its gear config, test sidecar and recording, per example its sidecar and
- * recording, the claims file, the sweeps file and its gear configs. Up to max paths into
- * paths; returns how many there are. */
+ * setup its gear config, test sidecar, recording and the gear config the sidecar names
+ * ("" when none), per example its sidecar, recording and gear config (""), the claims
+ * file, the sweeps file and its gear configs. Up to max paths into paths; returns how many
+ * were stored. */
 size_t gr_session_inputs(const gr_session *s, const char **paths, size_t max);
 
 typedef struct {

@@ -28,6 +28,10 @@
 #define EXAMPLE_ORDERS 4
 /* Room for the verdicts: each claim for every source and setup. */
 #define MAX_CLAIM_RESULTS (4 * GR_MAX_CLAIMS * 8)
+/* Inputs of a session at most (gr_session_inputs): the session file; per setup its gear,
+ * test sidecar, recording and the sidecar's gear; per example its sidecar, recording and
+ * gear; the claims and sweeps files; the sweeps' gear configs. */
+#define MAX_INPUTS (1 + 4 * MAX_SETUPS + 3 * MAX_EXAMPLES + 2 + MAX_DESIGNS)
 
 /* One sweep of one design, as the report keeps it. */
 typedef struct {

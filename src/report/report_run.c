@@ -228,7 +228,7 @@ build(session *ss, const char *tmp, const char *dest, const char *command, gr_js
 static int
 check_dest(const session *ss, const char *dest)
 {
-    const char *in[1 + 3 * MAX_SETUPS + 2 * MAX_EXAMPLES + 2 + MAX_DESIGNS];
+    const char *in[MAX_INPUTS];
     size_t n = gr_session_inputs(ss, in, sizeof in / sizeof in[0]);
     return gr_replace_check(dest, in, n);
 }

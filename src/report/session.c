@@ -342,10 +342,12 @@ gr_session_inputs(const gr_session *ss, const char **in, size_t max)
         ADD(ss->s[i].gear);
         ADD(ss->s[i].test);
         ADD(ss->s[i].rec_test.path);
+        ADD(ss->s[i].rec_test.gear); /* read for the speed: an input too ("" when none) */
     }
     for (size_t i = 0; i < ss->nex; i++) {
         ADD(ss->ex[i].path);
         ADD(ss->ex[i].rec.path);
+        ADD(ss->ex[i].rec.gear);
     }
     if (ss->claims[0])
         ADD(ss->claims);
