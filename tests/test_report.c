@@ -15,9 +15,11 @@
 #include "testutil.h"
 
 #include "gearrig/json.h"
+#include "gearrig/replace.h"
 
 #include <dirent.h>
 #include <errno.h>
+#include <sys/wait.h>
 
 static const char *
 session(const char *dir)
@@ -347,6 +349,44 @@ test_report_refuses_a_folder_that_holds_the_gear_config_of_a_test_sidecar(void *
     tu_rmdir(dir);
 }
 
+/* #18 item 9: the temporary and set-aside folders that killed reports left beside the
+ * destination are removed by the next report when their process is gone, and kept when it
+ * lives (pid 1). Before the fix they piled up (up to 13 MB each). */
+static void
+test_a_report_removes_the_leftovers_of_killed_reports_only(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    char su[2000], dead_tmp[400], dead_old[400], live[400], out[300];
+    fflush(NULL);
+    pid_t pid = fork(); /* a process id that is surely gone once reaped */
+    assert_true(pid >= 0);
+    if (pid == 0)
+        _exit(0);
+    assert_int_equal(waitpid(pid, NULL, 0), pid);
+    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(dead_tmp, sizeof dead_tmp, "%s.tmp.%ld.AbC123", out, (long)pid);
+    snprintf(dead_old, sizeof dead_old, "%s.old.%ld", out, (long)pid);
+    snprintf(live, sizeof live, "%s.old.1", out);
+    const char *folders[3] = {dead_tmp, dead_old, live};
+    for (int i = 0; i < 3; i++) {
+        assert_int_equal(mkdir(folders[i], 0755), 0);
+        tu_write(tu_path(folders[i], "summary.json"), "{\"generated_by\": \"gearrig 0.1.0\"}");
+    }
+    setup_text(su, sizeof su, 1, "gmbp", NULL, NULL);
+    write_session(tu_path(dir, "s.ini"), "", su);
+    tu_result r = tu_run("report", tu_path(dir, "s.ini"), "-o", out, NULL);
+    assert_int_equal(r.status, 0);
+    tu_run_free(&r);
+    struct stat st;
+    assert_int_not_equal(stat(dead_tmp, &st), 0);
+    assert_int_not_equal(stat(dead_old, &st), 0);
+    assert_int_equal(stat(live, &st), 0);
+    assert_int_equal(stat(tu_path(out, "index.html"), &st), 0);
+    gr_replace_remove_tree(dir);
+    free(dir);
+}
+
 static void
 test_two_setups_of_one_design_and_condition_are_refused_naming_the_line(void **state)
 {
@@ -486,6 +526,7 @@ main(void)
         cmocka_unit_test(test_report_refuses_to_replace_a_file_or_a_folder_that_is_not_a_report),
         cmocka_unit_test(test_report_refuses_a_folder_that_holds_an_input_of_the_session),
         cmocka_unit_test(test_report_refuses_a_folder_that_holds_the_gear_config_of_a_test_sidecar),
+        cmocka_unit_test(test_a_report_removes_the_leftovers_of_killed_reports_only),
         cmocka_unit_test(test_two_setups_of_one_design_and_condition_are_refused_naming_the_line),
         cmocka_unit_test(test_a_missing_input_is_refused_before_computing_naming_the_session_line),
         cmocka_unit_test(

@@ -2,10 +2,21 @@
  *
  * The checks run twice, before the work (so that a refused destination costs nothing) and
  * just before the move (the folder may have changed in the minutes the work took). The
- * move is two renames, the previous folder set aside as <dest>.old.PID first; the signal
- * handler of cleanup.h holds a signal in between.
+ * move is one renameat2(RENAME_EXCHANGE) of the new folder and the previous one, which is
+ * atomic: at every instant the destination holds a whole report, the new or the previous
+ * one; the previous one, now under the temporary name, is removed after. Where the kernel
+ * or the file system has no exchange (EINVAL, ENOSYS), two renames do it, the previous
+ * folder set aside as <dest>.old.PID first; a SIGKILL between them leaves no report at
+ * the destination (the previous one stays at <dest>.old.PID). The signal handler of
+ * cleanup.h holds a catchable signal until the move is over.
+ *
+ * Both temporary names carry the process id, <dest>.tmp.PID.XXXXXX and <dest>.old.PID, so
+ * that a later run can tell the leftovers of a killed run: gr_replace_begin removes those
+ * beside its destination whose process no longer exists (kill(pid, 0) fails with ESRCH).
+ * A process alive under that id, or one of another user (EPERM), keeps its folder; so does
+ * a name without an id (made before 2026-12-19), whose owner cannot be told.
  */
-#define _XOPEN_SOURCE 700 /* mkdtemp, nftw, realpath */
+#define _GNU_SOURCE /* renameat2, RENAME_EXCHANGE; mkdtemp, nftw, realpath */
 
 #include "gearrig/replace.h"
 
@@ -16,7 +27,9 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <ftw.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -123,12 +136,58 @@ gr_replace_check(const char *dest, const char *const *inputs, size_t n)
     return GR_OK;
 }
 
+/* "<base>.tmp.PID.XXXXXX" or "<base>.old.PID": the PID, else 0. */
+static long
+leftover_pid(const char *name, const char *base)
+{
+    size_t nb = strlen(base);
+    if (strncmp(name, base, nb) != 0)
+        return 0;
+    const char *p = name + nb;
+    bool tmp = strncmp(p, ".tmp.", 5) == 0;
+    if (!tmp && strncmp(p, ".old.", 5) != 0)
+        return 0;
+    char *end;
+    long pid = strtol(p + 5, &end, 10);
+    if (end == p + 5 || pid <= 0 || (tmp ? *end != '.' || strlen(end) != 7 : *end != '\0'))
+        return 0;
+    return pid;
+}
+
+/* Remove the temporary and set-aside folders of dest that killed runs left behind. */
+static void
+remove_leftovers(const char *dest)
+{
+    char dir[4200];
+    const char *slash = strrchr(dest, '/');
+    const char *base = slash ? slash + 1 : dest;
+    if (slash)
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - dest) + (slash == dest), dest);
+    else
+        snprintf(dir, sizeof dir, ".");
+    DIR *d = opendir(dir);
+    if (!d)
+        return;
+    for (struct dirent *e; (e = readdir(d));) {
+        long pid = leftover_pid(e->d_name, base);
+        if (pid == 0 || pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+            continue;
+        char path[4600];
+        struct stat st;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        if (lstat(path, &st) == 0 && S_ISDIR(st.st_mode))
+            gr_replace_remove_tree(path);
+    }
+    closedir(d);
+}
+
 int
 gr_replace_begin(const char *dest, char *tmp, size_t n)
 {
-    int len = snprintf(tmp, n, "%s.tmp.XXXXXX", dest);
+    int len = snprintf(tmp, n, "%s.tmp.%ld.XXXXXX", dest, (long)getpid());
     if (len < 0 || (size_t)len >= n)
         return gr_error(GR_EINVAL, "the report folder's name is too long: '%s'", dest);
+    remove_leftovers(dest);
     if (!mkdtemp(tmp)) /* named as the user gave it: the random name says nothing */
         return gr_error(GR_EIO, "cannot create the report folder (%s): '%s'", strerror(errno),
                         dest);
@@ -138,27 +197,71 @@ gr_replace_begin(const char *dest, char *tmp, size_t n)
     return rc;
 }
 
-/* The two renames; the previous folder is put back when the second fails. */
+static void (*step_hook)(int step);
+
+void
+gr_replace_set_hook(void (*hook)(int step))
+{
+    step_hook = hook;
+}
+
+static void
+step_done(int step)
+{
+    if (step_hook)
+        step_hook(step);
+}
+
+/* The fallback without an exchange: two renames, the previous folder put back when the
+ * second fails. */
 static int
-move_into_place(const char *tmp, const char *dest)
+move_by_two_renames(const char *tmp, const char *dest)
 {
     char old[4200];
     snprintf(old, sizeof old, "%s.old.%ld", dest, (long)getpid());
-    struct stat st;
-    bool had = lstat(dest, &st) == 0;
-    if (had && rename(dest, old) != 0)
+    if (rename(dest, old) != 0)
         return gr_error(GR_EIO, "cannot move the previous report aside (%s): '%s'",
                         strerror(errno), dest);
+    step_done(GR_REPLACE_STEP_ASIDE);
     if (rename(tmp, dest) != 0) {
         int rc = gr_error(GR_EIO, "cannot rename the report into place (%s): '%s'",
                           strerror(errno), dest);
-        if (had)
-            rename(old, dest);
+        rename(old, dest);
         return rc;
     }
-    if (had)
-        gr_replace_remove_tree(old);
+    step_done(GR_REPLACE_STEP_IN_PLACE);
+    gr_replace_remove_tree(old);
     return GR_OK;
+}
+
+static bool exchange_off; /* for tests: the fallback as on a kernel without the exchange */
+
+void
+gr_replace_use_exchange(bool on)
+{
+    exchange_off = !on;
+}
+
+static int
+move_into_place(const char *tmp, const char *dest)
+{
+    struct stat st;
+    if (lstat(dest, &st) != 0) { /* nothing to replace */
+        if (rename(tmp, dest) != 0)
+            return gr_error(GR_EIO, "cannot rename the report into place (%s): '%s'",
+                            strerror(errno), dest);
+        step_done(GR_REPLACE_STEP_IN_PLACE);
+        return GR_OK;
+    }
+    if (!exchange_off && renameat2(AT_FDCWD, tmp, AT_FDCWD, dest, RENAME_EXCHANGE) == 0) {
+        step_done(GR_REPLACE_STEP_IN_PLACE);
+        gr_replace_remove_tree(tmp); /* the previous report, now under the temporary name */
+        return GR_OK;
+    }
+    if (!exchange_off && errno != EINVAL && errno != ENOSYS)
+        return gr_error(GR_EIO, "cannot exchange the report with the previous one (%s): '%s'",
+                        strerror(errno), dest);
+    return move_by_two_renames(tmp, dest);
 }
 
 int
