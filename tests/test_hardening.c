@@ -31,6 +31,7 @@ typedef struct {
     const char *env_name; /* an environment variable set in the child, or NULL */
     const char *env_value;
     long fsize_bytes;     /* RLIMIT_FSIZE of the child; 0: none */
+    int ignore_sig;       /* a signal ignored in the child before exec (`trap '' INT`); 0: none */
 } hr_opts;
 
 /* Start the program with argv (argv[0] is replaced by the program); stdout and stderr go to
@@ -54,7 +55,7 @@ hr_spawn(const hr_opts *o, const char **argv, const char *out_path, const char *
          * started with: a background `make check &` inherits SIGINT ignored, and the program
          * (rightly) keeps an ignored signal ignored, so SIGINT did nothing and "the sweep
          * finished before it was interrupted" (issue 18, item 13). */
-        const int sent[] = {SIGINT, SIGTERM, SIGHUP};
+        const int sent[] = {SIGINT, SIGTERM, SIGHUP, SIGXFSZ};
         sigset_t set;
         sigemptyset(&set);
         for (size_t i = 0; i < sizeof sent / sizeof sent[0]; i++) {
@@ -62,6 +63,8 @@ hr_spawn(const hr_opts *o, const char **argv, const char *out_path, const char *
             sigaddset(&set, sent[i]);
         }
         sigprocmask(SIG_UNBLOCK, &set, NULL);
+        if (o && o->ignore_sig)
+            signal(o->ignore_sig, SIG_IGN); /* stays ignored across exec */
         if (o && o->fsize_bytes > 0) {
             /* Ignored SIGXFSZ stays ignored across exec: a write past the limit then fails
              * with EFBIG instead of killing the program. */
@@ -248,14 +251,17 @@ test_report_under_a_regular_file_fails_naming_the_path(void **state)
     tu_rmdir(dir);
 }
 
-/* SIGTERM (and SIGINT) while the report is being built: exit 143 (130), the previous report
- * as it was, and no temporary folder left. The signal is sent once the temporary folder has
- * its sim/ folder with a file in it, i.e. in the middle of the work. */
+/* A fatal signal while the report is being built: the program dies of it (the shell sees
+ * 128 + the signal), the previous report as it was, and no temporary folder left. The
+ * signal is sent once the temporary folder has its sim/ folder with a file in it, i.e. in
+ * the middle of the work. With o->ignore_sig = sig the signal was ignored when the program
+ * started: it must stay ignored, and the report completes (exit 0). */
 static void
-interrupt_report(const char *dir, const char **argv, int sig, char **previous)
+interrupt_report(const hr_opts *o, const char *dir, const char **argv, int sig,
+                 char **previous)
 {
     char tmpdir[700] = "";
-    pid_t pid = hr_spawn(NULL, argv, tu_path(dir, "run.out"), tu_path(dir, "run.err"));
+    pid_t pid = hr_spawn(o, argv, tu_path(dir, "run.out"), tu_path(dir, "run.err"));
     for (int waited = 0; waited < 30000; waited += 10) {
         DIR *d = opendir(dir);
         assert_non_null(d);
@@ -278,8 +284,9 @@ interrupt_report(const char *dir, const char **argv, int sig, char **previous)
     if (!tmpdir[0])
         fail_msg("the report's temporary folder never appeared");
     assert_int_equal(kill(pid, sig), 0);
-    assert_int_equal(hr_wait(pid), 128 + sig);
-    assert_report_is(tu_path(dir, "out"), previous);
+    bool ignored = o && o->ignore_sig == sig;
+    assert_int_equal(hr_wait(pid), ignored ? 0 : 128 + sig);
+    assert_report_is(tu_path(dir, "out"), previous); /* the same bytes either way */
     assert_int_equal(count_prefixed(dir, "out.tmp."), 0);
     assert_int_equal(count_prefixed(dir, "out.old."), 0);
 }
@@ -299,8 +306,15 @@ test_an_interrupted_report_leaves_the_previous_one_and_no_temporary_folder(void 
         fail_msg("report failed: %s", err);
     free(err);
     read_report(out, previous);
-    interrupt_report(dir, argv, SIGTERM, previous);
-    interrupt_report(dir, argv, SIGINT, previous);
+    interrupt_report(NULL, dir, argv, SIGTERM, previous);
+    interrupt_report(NULL, dir, argv, SIGINT, previous);
+    /* #18 item 10: a hangup (an ssh session gone) and a file past RLIMIT_FSIZE clean up as
+     * INT and TERM do, through the program's one handler; an ignored SIGINT stays ignored.
+     * Before the fix the temporary folder outlived HUP and XFSZ, and `trap '' INT` was
+     * overridden (exit 130). */
+    interrupt_report(NULL, dir, argv, SIGHUP, previous);
+    interrupt_report(NULL, dir, argv, SIGXFSZ, previous);
+    interrupt_report(&(hr_opts){.ignore_sig = SIGINT}, dir, argv, SIGINT, previous);
     free_report(previous);
     free(s);
     tu_rmdir(dir);
