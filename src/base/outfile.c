@@ -191,6 +191,28 @@ gr_outfile_is_stdout(const char *path)
                     || strcmp(path, "/dev/fd/1") == 0 || strcmp(path, "/proc/self/fd/1") == 0);
 }
 
+/* A device, pipe or descriptor name, written through (o is freed on failure). */
+static gr_outfile *
+open_direct(gr_outfile *o, const char *path, const struct stat *st)
+{
+    if (S_ISDIR(st->st_mode)) {
+        gr_error(GR_EIO, "cannot write output, it is a directory: '%s'", path);
+        free(o);
+        return NULL;
+    }
+    o->f = fopen(path, "w");
+    if (!o->f) {
+        gr_error(GR_EIO, "cannot open output (%s): '%s'", strerror(errno), path);
+        free(o);
+        return NULL;
+    }
+    o->direct = true;
+    o->path = malloc(strlen(path) + 1);
+    if (o->path)
+        memcpy(o->path, path, strlen(path) + 1);
+    return o;
+}
+
 gr_outfile *
 gr_outfile_open(const char *path)
 {
@@ -215,24 +237,8 @@ gr_outfile_open(const char *path)
         free(o);
         return NULL;
     }
-    if (exists && (!S_ISREG(st.st_mode) || descriptor)) {
-        if (S_ISDIR(st.st_mode)) {
-            gr_error(GR_EIO, "cannot write output, it is a directory: '%s'", path);
-            free(o);
-            return NULL;
-        }
-        o->f = fopen(path, "w");
-        if (!o->f) {
-            gr_error(GR_EIO, "cannot open output (%s): '%s'", strerror(errno), path);
-            free(o);
-            return NULL;
-        }
-        o->direct = true;
-        o->path = malloc(strlen(path) + 1);
-        if (o->path)
-            memcpy(o->path, path, strlen(path) + 1);
-        return o;
-    }
+    if (exists && (!S_ISREG(st.st_mode) || descriptor))
+        return open_direct(o, path, &st);
     size_t n = strlen(path);
     o->path = malloc(n + 1);
     o->tmp = malloc(n + sizeof ".tmp.XXXXXX");

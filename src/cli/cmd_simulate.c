@@ -220,8 +220,9 @@ spool_stdin(char hash[17])
     return rc;
 }
 
-int
-cmd_simulate(int argc, char **argv)
+/* The options into o and *condition; CLI_EXIT_OK to go on, else the exit status (*done). */
+static int
+parse_options(int argc, char **argv, options *o, const char **condition, bool *done)
 {
     static const struct option opts[] = {
         {"condition", required_argument, NULL, 'c'}, {"output", required_argument, NULL, 'o'},
@@ -230,19 +231,18 @@ cmd_simulate(int argc, char **argv)
         {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, 'V'},         {NULL, 0, NULL, 0},
     };
-    options o = {.v.outdir = "."};
-    const char *condition = NULL;
+    *done = true;
     int ch;
     optind = 1;
     opterr = 0;
     while ((ch = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1) {
         switch (ch) {
-        case 'c': condition = optarg; break;
-        case 'o': o.v.outdir = optarg; break;
-        case 'v': o.csv = optarg; break;
-        case 'j': o.json = true; break;
-        case 'n': o.v.nondim = true; break;
-        case 'r': o.v.rig = true; break;
+        case 'c': *condition = optarg; break;
+        case 'o': o->v.outdir = optarg; break;
+        case 'v': o->csv = optarg; break;
+        case 'j': o->json = true; break;
+        case 'n': o->v.nondim = true; break;
+        case 'r': o->v.rig = true; break;
         case 'h': return usage(CLI_EXIT_OK);
         case 'V':
             return cli_version();
@@ -253,15 +253,28 @@ cmd_simulate(int argc, char **argv)
     }
     if (argc - optind != 1)
         return usage(CLI_EXIT_USAGE);
-    if (cli_check_csv("simulate", o.csv, o.json) != CLI_EXIT_OK)
+    if (cli_check_csv("simulate", o->csv, o->json) != CLI_EXIT_OK)
         return CLI_EXIT_USAGE;
-    o.v.config = argv[optind];
-    int len = snprintf(o.v.command, sizeof o.v.command, "gearrig simulate %s", config_name(&o));
-    if (condition && len > 0)
-        len += snprintf(o.v.command + len, sizeof o.v.command - (size_t)len, " --condition %s",
-                        condition);
-    if (o.v.rig && len > 0)
-        snprintf(o.v.command + len, sizeof o.v.command - (size_t)len, " --rig");
+    o->v.config = argv[optind];
+    int len = snprintf(o->v.command, sizeof o->v.command, "gearrig simulate %s", config_name(o));
+    if (*condition && len > 0)
+        len += snprintf(o->v.command + len, sizeof o->v.command - (size_t)len, " --condition %s",
+                        *condition);
+    if (o->v.rig && len > 0)
+        snprintf(o->v.command + len, sizeof o->v.command - (size_t)len, " --rig");
+    *done = false;
+    return CLI_EXIT_OK;
+}
+
+int
+cmd_simulate(int argc, char **argv)
+{
+    options o = {.v.outdir = "."};
+    const char *condition = NULL;
+    bool done;
+    int st = parse_options(argc, argv, &o, &condition, &done);
+    if (done)
+        return st;
 
     gr_gearset gs;
     int rc = from_stdin(&o) ? spool_stdin(o.v.hash) : gr_hash_file(o.v.config, o.v.hash);

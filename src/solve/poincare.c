@@ -434,6 +434,44 @@ neighbour_stretching(const gr_poincare *p, const double *tol)
     return used ? sum / (double)used : NAN;
 }
 
+/* The same-point tolerance of each state (gr_poincare_cfg): rtol times the size of its
+ * motion plus a multiple of the integrator's absolute tolerance. */
+static void
+same_point_tol(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *cfg,
+               double *tol)
+{
+    for (size_t i = 0; i < p->n; i++) {
+        double atol = sys->ode.atol_vec ? sys->ode.atol_vec[i] : sys->ode.atol;
+        tol[i] = cfg->period_rtol * fmax(p->extent[i], p->peak[i])
+                 + cfg->period_atol_factor * atol;
+        if (!(tol[i] > 0.0))
+            tol[i] = cfg->period_rtol; /* a state that never moved, with no atol factor */
+    }
+}
+
+/* Rule (2): the first and the last third of the return distances at the best lag; true
+ * when they still shrink by more than settle_ratio. Sets out->residual and out->trend;
+ * e is room for count values. */
+static bool
+still_converging(const gr_poincare *p, const double *tol, size_t best_p, double settle_ratio,
+                 double *e, gr_class *out)
+{
+    size_t ne = p->count - best_p, third = ne / 3 ? ne / 3 : 1;
+    double worst = 0.0;
+    for (size_t k = 0; k < ne; k++) {
+        e[k] = return_distance(p, tol, k, best_p);
+        if (e[k] > worst || isnan(e[k]))
+            worst = e[k];
+    }
+    out->residual = worst;
+    double first = median(e, third);
+    for (size_t k = 0; k < third; k++)
+        e[k] = return_distance(p, tol, ne - third + k, best_p);
+    double last = median(e, third);
+    out->trend = first > 0.0 ? last / first : (last > 0.0 ? INFINITY : 1.0);
+    return !(out->trend >= settle_ratio);
+}
+
 int
 gr_classify(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *cfg,
             double lambda_per_period, double lambda_se_per_period, gr_class *out)
@@ -452,13 +490,7 @@ gr_classify(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *c
         free(e);
         return gr_error(GR_ENOMEM, "out of memory classifying %zu samples: '%s'", m, "classify");
     }
-    for (size_t i = 0; i < n; i++) {
-        double atol = sys->ode.atol_vec ? sys->ode.atol_vec[i] : sys->ode.atol;
-        tol[i] = cfg->period_rtol * fmax(p->extent[i], p->peak[i])
-                 + cfg->period_atol_factor * atol;
-        if (!(tol[i] > 0.0))
-            tol[i] = cfg->period_rtol; /* a state that never moved, with no atol factor */
-    }
+    same_point_tol(p, sys, cfg, tol);
     int rc = GR_OK;
     /* (1) the smallest repeating period */
     double best_median = INFINITY;
@@ -485,26 +517,11 @@ gr_classify(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *c
             best_p = lag;
         }
     }
-    /* (2) still converging? Compare the first and the last third at the best lag. */
-    {
-        size_t ne = m - best_p, third = ne / 3 ? ne / 3 : 1;
-        double worst = 0.0;
-        for (size_t k = 0; k < ne; k++) {
-            e[k] = return_distance(p, tol, k, best_p);
-            if (e[k] > worst || isnan(e[k]))
-                worst = e[k];
-        }
-        out->residual = worst;
-        double first = median(e, third);
-        for (size_t k = 0; k < third; k++)
-            e[k] = return_distance(p, tol, ne - third + k, best_p);
-        double last = median(e, third);
-        out->trend = first > 0.0 ? last / first : (last > 0.0 ? INFINITY : 1.0);
-        if (!(out->trend >= cfg->settle_ratio)) {
-            out->motion = GR_MOTION_UNSETTLED;
-            out->settled = false;
-            goto done;
-        }
+    /* (2) still converging? */
+    if (still_converging(p, tol, best_p, cfg->settle_ratio, e, out)) {
+        out->motion = GR_MOTION_UNSETTLED;
+        out->settled = false;
+        goto done;
     }
     out->settled = true;
     /* (3) the exponent decides where it was computed, (4) else the neighbour rule */
