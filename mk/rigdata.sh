@@ -3,7 +3,7 @@
 #
 # For each design and each of its [condition.N], a recording rigdata/<design>-<N>.wav with
 # its sidecar, made by `gearrig simulate --rig`: the simulated journal accelerations passed
-# through a measurement chain (src/cli/cmd_simulate.c, rig_chain; docs/rigdata.md) and
+# through a measurement chain (src/vsensor/vsensor.c, rig_chain; docs/rigdata.md) and
 # written as 24-bit PCM at +-50 g. A setup whose sidecar says provenance = measured is a
 # real recording a user put there: it is kept, never overwritten.
 set -eu

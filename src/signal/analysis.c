@@ -150,7 +150,7 @@ plan(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r)
                && n_own >= 16;
     /* libsamplerate converts by at most 256: below 4096 / 256 = 16 Hz (the SpectraQuest
      * example's fs_hz = 1, cycles per sample) there is no 0.5 Hz analysis to make. The
-     * report reads such a recording its own way (cmd_report.c). */
+     * report reads such a recording its own way (src/report/report_run.c). */
     double fs_min_hz = GR_SPECTRUM_FS_HZ / 256.0;
     if (!own && rec->fs_hz < fs_min_hz)
         return gr_error(GR_EINVAL, "sample rate too low to analyse: %g Hz, need >= %g Hz "
