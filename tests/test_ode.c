@@ -241,6 +241,78 @@ test_bad_configuration_is_refused(void **state)
     gr_ode_destroy(o);
 }
 
+/* ode.c's vector kernels give the serial kernels' results to the bit, for the sizes the
+ * models use and for odd ones. */
+static void
+test_vector_kernels_match_the_serial_ones_bit_for_bit(void **state)
+{
+    (void)state;
+    const size_t sizes[] = {1, 2, 3, 10, 12, 17};
+    for (size_t k = 0; k < sizeof sizes / sizeof *sizes; k++)
+        assert_int_equal(gr_ode_vector_ops_check(sizes[k]), 0);
+}
+
+/* One step at a time to a stop time, reading the dense output between steps: the state at
+ * any time inside the last step is cos(w t) to the solver's tolerance, and the stop time is
+ * reached exactly. */
+static void
+test_step_and_dense_output_follow_the_cosine(void **state)
+{
+    (void)state;
+    const double y0[2] = {1.0, 0.0};
+    gr_ode_cfg cfg = tight(GR_ODE_ADAMS);
+    gr_ode *o = gr_ode_create(2, harmonic, NULL, &cfg, 0.0, y0);
+    assert_non_null(o);
+    double tstop = 0.1, t = 0.0, tprev = 0.0, y[2], yd[2];
+    long steps = 0;
+    while (t < tstop) {
+        assert_int_equal(gr_ode_step(o, tstop, &t, y, NULL), GR_OK);
+        assert_true(t > tprev && t <= tstop);
+        steps++;
+        for (int k = 1; k <= 3; k++) { /* inside the step just taken */
+            double tk = tprev + (t - tprev) * k / 3.0;
+            assert_int_equal(gr_ode_state_at(o, tk, yd), GR_OK);
+            tu_assert_near(yd[0], cos(W * tk), 2e-7);
+            tu_assert_near(yd[1], -W * sin(W * tk), 2e-7 * W);
+        }
+        tprev = t;
+    }
+    assert_true(t == tstop);
+    assert_true(steps > 10); /* it did step, not jump to the end */
+    /* Outside the last step there is no dense output. */
+    assert_int_equal(gr_ode_state_at(o, 0.01, yd), GR_ESOLVER);
+    tu_assert_contains(gr_errmsg(), "CVodeGetDky");
+    gr_ode_destroy(o);
+}
+
+/* A root ends the step there; the next step restarts from it and finds it no more. */
+static void
+test_step_stops_at_a_root_and_restarts(void **state)
+{
+    (void)state;
+    const double y0[2] = {1.0, 0.0};
+    gr_ode_cfg cfg = tight(GR_ODE_BDF);
+    gr_ode *o = gr_ode_create(2, harmonic, NULL, &cfg, 0.0, y0);
+    assert_non_null(o);
+    assert_int_equal(gr_ode_set_roots(o, 1, position_root), GR_OK);
+    double t = 0.0, y[2];
+    int found = 0;
+    while (t < 0.05) { /* x = cos(w t) is zero at (k + 1/2) / 100 s: 5 times */
+        bool root;
+        assert_int_equal(gr_ode_step(o, 0.05, &t, y, &root), GR_OK);
+        if (root) {
+            double expect = (found + 0.5) / 100.0;
+            tu_assert_near(t, expect, 1e-9);
+            found++;
+        }
+    }
+    assert_int_equal(found, 5);
+    gr_ode_stats st;
+    gr_ode_get_stats(o, &st);
+    assert_int_equal(st.roots_found, 5);
+    gr_ode_destroy(o);
+}
+
 int
 main(void)
 {
@@ -252,6 +324,9 @@ main(void)
         cmocka_unit_test(test_step_limit_failure_names_the_time_and_cvode_message),
         cmocka_unit_test(test_rhs_failure_stops_the_integration),
         cmocka_unit_test(test_bad_configuration_is_refused),
+        cmocka_unit_test(test_vector_kernels_match_the_serial_ones_bit_for_bit),
+        cmocka_unit_test(test_step_and_dense_output_follow_the_cosine),
+        cmocka_unit_test(test_step_stops_at_a_root_and_restarts),
     };
     return cmocka_run_group_tests_name("ode", tests, NULL, NULL);
 }

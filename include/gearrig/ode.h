@@ -78,12 +78,29 @@ int gr_ode_advance(gr_ode *o, double tout, double *t, double *y, bool *root);
  * it never passes (the next switch). Cheaper than stopping at every output. */
 int gr_ode_advance_to(gr_ode *o, double tout, double tstop, double *t, double *y, bool *root);
 
+/* One internal step of the solver, never past tstop (> current time): for reading a dense
+ * output between steps with gr_ode_state_at() instead of stopping at every output time. On
+ * GR_OK, *t is the time reached (tstop when the step got there) and y the state; *root (may
+ * be NULL) tells whether a root ended the step at *t. The state of the step's interval
+ * stays readable until the next call, which first restarts at a root (order 1). */
+int gr_ode_step(gr_ode *o, double tstop, double *t, double *y, bool *root);
+
+/* The state at t within the last step (its interpolating polynomial, CVodeGetDky), into y
+ * (n values). */
+int gr_ode_state_at(gr_ode *o, double t, double *y);
+
 const int *gr_ode_roots_found(const gr_ode *o); /* nroots values, from the last stop */
 
 /* Restart at (t, y), at order 1, keeping the statistics. */
 int gr_ode_reinit(gr_ode *o, double t, const double *y);
 
 double gr_ode_time(const gr_ode *o);
+
+/* The check of ode.c's own vector kernels (its header says why it has them) against the
+ * SUNDIALS serial ones on vectors of n values, every special case of coefficients and
+ * aliasing: how many results differ in any bit (0 when all agree), or -1 when the check
+ * could not be set up. For the tests. */
+int gr_ode_vector_ops_check(size_t n);
 void gr_ode_get_stats(const gr_ode *o, gr_ode_stats *out);
 void gr_ode_destroy(gr_ode *o); /* NULL is a no-op */
 

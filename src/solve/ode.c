@@ -6,6 +6,15 @@
  * with Adams, fixed-point iteration with no Jacobian at all. CVODE's error messages are caught by
  * an error handler and put into gearrig's message on failure, instead of going to stderr.
  * Statistics are read before each re-initialisation (CVodeReInit zeroes them) and added up.
+ *
+ * Vector operations: Debian's SUNDIALS 6.4 is built without optimisation (its serial
+ * N_Vector kernels keep every loop index on the stack), and with 10 states CVODE's own
+ * vector arithmetic cost more than the model's right-hand side (57 % of the instructions of
+ * a `simulate` run, callgrind). So the vectors made here carry the hot operations compiled
+ * with gearrig's flags, in place of the serial ones (CVODE's clones inherit them). They
+ * follow nvector_serial.c's special cases (a = 1, b = -1, z aliasing x, ...) operation for
+ * operation, so the results are the same to the bit; test_ode.c checks them against the
+ * serial kernels.
  */
 #include "gearrig/ode.h"
 
@@ -30,6 +39,7 @@ struct gr_ode {
     void *cv;
     N_Vector y;
     N_Vector atol;
+    N_Vector dky;        /* gr_ode_state_at's result */
     SUNMatrix a;
     SUNLinearSolver ls;
     SUNNonlinearSolver nls; /* fixed-point iteration, when asked */
@@ -40,10 +50,351 @@ struct gr_ode {
     size_t nroots;
     int *roots;
     double t;
+    bool restart_due;    /* gr_ode_step stopped at a root: restart there before stepping */
     gr_ode_stats done;   /* statistics of the runs before the last (re)initialisation */
     char cvmsg[512];     /* CVODE's last error message */
     const char *time_name; /* gr_ode_cfg.time_name, for the failure message */
 };
+
+/* ---- the hot vector kernels (see the header comment) ---- */
+
+#define VLEN(v) ((size_t)NV_LENGTH_S(v))
+#define VDATA(v) NV_DATA_S(v)
+
+static void
+fast_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), *yd = VDATA(y), *zd = VDATA(z);
+    if (b == 1.0 && z == y) { /* y += a x */
+        if (a == 1.0)
+            for (size_t i = 0; i < n; i++) yd[i] += xd[i];
+        else if (a == -1.0)
+            for (size_t i = 0; i < n; i++) yd[i] -= xd[i];
+        else
+            for (size_t i = 0; i < n; i++) yd[i] += a * xd[i];
+        return;
+    }
+    if (a == 1.0 && z == x) { /* x += b y */
+        if (b == 1.0)
+            for (size_t i = 0; i < n; i++) xd[i] += yd[i];
+        else if (b == -1.0)
+            for (size_t i = 0; i < n; i++) xd[i] -= yd[i];
+        else
+            for (size_t i = 0; i < n; i++) xd[i] += b * yd[i];
+        return;
+    }
+    if (a == 1.0 && b == 1.0) {
+        for (size_t i = 0; i < n; i++) zd[i] = xd[i] + yd[i];
+        return;
+    }
+    bool t;
+    if ((t = (a == 1.0 && b == -1.0)) || (a == -1.0 && b == 1.0)) {
+        realtype *v1 = t ? yd : xd, *v2 = t ? xd : yd;
+        for (size_t i = 0; i < n; i++) zd[i] = v2[i] - v1[i];
+        return;
+    }
+    if ((t = (a == 1.0)) || b == 1.0) {
+        realtype c = t ? b : a, *v1 = t ? yd : xd, *v2 = t ? xd : yd;
+        for (size_t i = 0; i < n; i++) zd[i] = c * v1[i] + v2[i];
+        return;
+    }
+    if ((t = (a == -1.0)) || b == -1.0) {
+        realtype c = t ? b : a, *v1 = t ? yd : xd, *v2 = t ? xd : yd;
+        for (size_t i = 0; i < n; i++) zd[i] = c * v1[i] - v2[i];
+        return;
+    }
+    if (a == b) {
+        for (size_t i = 0; i < n; i++) zd[i] = a * (xd[i] + yd[i]);
+        return;
+    }
+    if (a == -b) {
+        for (size_t i = 0; i < n; i++) zd[i] = a * (xd[i] - yd[i]);
+        return;
+    }
+    for (size_t i = 0; i < n; i++) zd[i] = a * xd[i] + b * yd[i];
+}
+
+static void
+fast_const(realtype c, N_Vector z)
+{
+    size_t n = VLEN(z);
+    realtype *zd = VDATA(z);
+    for (size_t i = 0; i < n; i++) zd[i] = c;
+}
+
+static void
+fast_prod(N_Vector x, N_Vector y, N_Vector z)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), *yd = VDATA(y), *zd = VDATA(z);
+    for (size_t i = 0; i < n; i++) zd[i] = xd[i] * yd[i];
+}
+
+static void
+fast_div(N_Vector x, N_Vector y, N_Vector z)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), *yd = VDATA(y), *zd = VDATA(z);
+    for (size_t i = 0; i < n; i++) zd[i] = xd[i] / yd[i];
+}
+
+static void
+fast_scale(realtype c, N_Vector x, N_Vector z)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), *zd = VDATA(z);
+    if (z == x)
+        for (size_t i = 0; i < n; i++) xd[i] *= c;
+    else if (c == 1.0)
+        for (size_t i = 0; i < n; i++) zd[i] = xd[i];
+    else if (c == -1.0)
+        for (size_t i = 0; i < n; i++) zd[i] = -xd[i];
+    else
+        for (size_t i = 0; i < n; i++) zd[i] = c * xd[i];
+}
+
+static void
+fast_abs(N_Vector x, N_Vector z)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), *zd = VDATA(z);
+    for (size_t i = 0; i < n; i++) zd[i] = fabs(xd[i]);
+}
+
+static void
+fast_inv(N_Vector x, N_Vector z)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), *zd = VDATA(z);
+    for (size_t i = 0; i < n; i++) zd[i] = 1.0 / xd[i];
+}
+
+static void
+fast_addconst(N_Vector x, realtype b, N_Vector z)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), *zd = VDATA(z);
+    for (size_t i = 0; i < n; i++) zd[i] = xd[i] + b;
+}
+
+static realtype
+fast_maxnorm(N_Vector x)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), m = 0.0;
+    for (size_t i = 0; i < n; i++)
+        if (fabs(xd[i]) > m) m = fabs(xd[i]);
+    return m;
+}
+
+static realtype
+fast_wsqrsum(N_Vector x, N_Vector w)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), *wd = VDATA(w), sum = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        realtype p = xd[i] * wd[i];
+        sum += p * p;
+    }
+    return sum;
+}
+
+static realtype
+fast_wrmsnorm(N_Vector x, N_Vector w)
+{
+    return sqrt(fast_wsqrsum(x, w) / (realtype)VLEN(x));
+}
+
+static void
+fast_compare(realtype c, N_Vector x, N_Vector z)
+{
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x), *zd = VDATA(z);
+    for (size_t i = 0; i < n; i++) zd[i] = fabs(xd[i]) >= c ? 1.0 : 0.0;
+}
+
+static int
+fast_linearcombination(int nvec, realtype *c, N_Vector *x, N_Vector z)
+{
+    if (nvec < 1)
+        return -1;
+    if (nvec == 1) {
+        fast_scale(c[0], x[0], z);
+        return 0;
+    }
+    if (nvec == 2) {
+        fast_linearsum(c[0], x[0], c[1], x[1], z);
+        return 0;
+    }
+    size_t n = VLEN(z);
+    realtype *zd = VDATA(z);
+    if (x[0] == z && c[0] == 1.0) {
+        for (int j = 1; j < nvec; j++) {
+            realtype *xd = VDATA(x[j]);
+            for (size_t i = 0; i < n; i++) zd[i] += c[j] * xd[i];
+        }
+        return 0;
+    }
+    if (x[0] == z) {
+        for (size_t i = 0; i < n; i++) zd[i] *= c[0];
+    } else {
+        realtype *xd = VDATA(x[0]);
+        for (size_t i = 0; i < n; i++) zd[i] = c[0] * xd[i];
+    }
+    for (int j = 1; j < nvec; j++) {
+        realtype *xd = VDATA(x[j]);
+        for (size_t i = 0; i < n; i++) zd[i] += c[j] * xd[i];
+    }
+    return 0;
+}
+
+static int
+fast_scaleaddmulti(int nvec, realtype *a, N_Vector x, N_Vector *y, N_Vector *z)
+{
+    if (nvec < 1)
+        return -1;
+    if (nvec == 1) {
+        fast_linearsum(a[0], x, 1.0, y[0], z[0]);
+        return 0;
+    }
+    size_t n = VLEN(x);
+    realtype *xd = VDATA(x);
+    for (int j = 0; j < nvec; j++) {
+        realtype *yd = VDATA(y[j]), *zd = VDATA(z[j]);
+        if (y == z)
+            for (size_t i = 0; i < n; i++) yd[i] += a[j] * xd[i];
+        else
+            for (size_t i = 0; i < n; i++) zd[i] = a[j] * xd[i] + yd[i];
+    }
+    return 0;
+}
+
+/* Put the kernels above in v's operations table (its clones copy the table). */
+static void
+use_fast_ops(N_Vector v)
+{
+    N_Vector_Ops ops = v->ops;
+    ops->nvlinearsum = fast_linearsum;
+    ops->nvconst = fast_const;
+    ops->nvprod = fast_prod;
+    ops->nvdiv = fast_div;
+    ops->nvscale = fast_scale;
+    ops->nvabs = fast_abs;
+    ops->nvinv = fast_inv;
+    ops->nvaddconst = fast_addconst;
+    ops->nvmaxnorm = fast_maxnorm;
+    ops->nvmaxnormlocal = fast_maxnorm;
+    ops->nvwrmsnorm = fast_wrmsnorm;
+    ops->nvwsqrsumlocal = fast_wsqrsum;
+    ops->nvcompare = fast_compare;
+    ops->nvlinearcombination = fast_linearcombination;
+    ops->nvscaleaddmulti = fast_scaleaddmulti;
+}
+
+int
+gr_ode_vector_ops_check(size_t n)
+{
+    SUNContext ctx = NULL;
+    if (n == 0 || SUNContext_Create(NULL, &ctx) != 0)
+        return -1;
+    enum { NV = 4 };
+    N_Vector a[NV] = {NULL}, b[NV] = {NULL};
+    int bad = 0;
+    for (int k = 0; k < NV; k++) {
+        a[k] = N_VNew_Serial((sunindextype)n, ctx);
+        b[k] = N_VNew_Serial((sunindextype)n, ctx);
+        if (!a[k] || !b[k])
+            bad = -1;
+    }
+    if (bad)
+        goto out;
+    for (int k = 0; k < NV; k++)
+        use_fast_ops(b[k]);
+    /* Values of every sign and magnitude, the same in both sets, and the coefficients
+     * that select each special case of nvector_serial.c. */
+    const realtype coef[] = {1.0, -1.0, 0.5, -0.5, 3.0, 0.0, 1e-300, -7.25};
+    const size_t nc = sizeof coef / sizeof *coef;
+    unsigned long long seed = 0x9E3779B97F4A7C15ULL;
+#define FILL()                                                                                 \
+    for (int k = 0; k < NV; k++)                                                               \
+        for (size_t e_ = 0; e_ < n; e_++) {                                                    \
+            seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17;                         \
+            realtype v = ((realtype)(seed >> 11) / 9007199254740992.0 - 0.3) * 1e3 / (double)(1 + e_); \
+            NV_Ith_S(a[k], e_) = NV_Ith_S(b[k], e_) = v;                                      \
+        }
+#define SAME()                                                                                 \
+    for (int k = 0; k < NV; k++)                                                               \
+        bad += memcmp(NV_DATA_S(a[k]), NV_DATA_S(b[k]), n * sizeof(realtype)) != 0;
+    for (size_t i = 0; i < nc; i++)
+        for (size_t j = 0; j < nc; j++)
+            for (int alias = 0; alias < 3; alias++) { /* z apart, z = x, z = y */
+                FILL();
+                int z = alias == 0 ? 2 : alias == 1 ? 0 : 1;
+                N_VLinearSum_Serial(coef[i], a[0], coef[j], a[1], a[z]);
+                N_VLinearSum(coef[i], b[0], coef[j], b[1], b[z]);
+                SAME();
+            }
+    for (size_t i = 0; i < nc; i++)
+        for (int alias = 0; alias < 2; alias++) {
+            FILL();
+            N_VScale_Serial(coef[i], a[0], a[alias ? 0 : 1]);
+            N_VScale(coef[i], b[0], b[alias ? 0 : 1]);
+            N_VConst_Serial(coef[i], a[2]);
+            N_VConst(coef[i], b[2]);
+            N_VAddConst_Serial(a[3], coef[i], a[3]);
+            N_VAddConst(b[3], coef[i], b[3]);
+            SAME();
+            N_VCompare_Serial(fabs(coef[i]), a[1], a[2]);
+            N_VCompare(fabs(coef[i]), b[1], b[2]);
+            SAME();
+        }
+    FILL();
+    N_VProd_Serial(a[0], a[1], a[2]);
+    N_VProd(b[0], b[1], b[2]);
+    N_VDiv_Serial(a[1], a[0], a[3]);
+    N_VDiv(b[1], b[0], b[3]);
+    SAME();
+    N_VAbs_Serial(a[0], a[1]);
+    N_VAbs(b[0], b[1]);
+    N_VInv_Serial(a[2], a[3]);
+    N_VInv(b[2], b[3]);
+    SAME();
+    FILL();
+    realtype r1[3] = {N_VWrmsNorm_Serial(a[0], a[1]), N_VMaxNorm_Serial(a[2]),
+                      N_VWSqrSumLocal_Serial(a[3], a[0])};
+    realtype r2[3] = {N_VWrmsNorm(b[0], b[1]), N_VMaxNorm(b[2]), N_VWSqrSumLocal(b[3], b[0])};
+    bad += memcmp(r1, r2, sizeof r1) != 0;
+    for (int nvec = 1; nvec <= NV; nvec++)
+        for (int alias = 0; alias < 2; alias++) {
+            realtype c[NV] = {coef[nvec % nc], -0.75, 2.5, 1.0};
+            if (alias)
+                c[0] = nvec == 3 ? 1.0 : c[0]; /* z = x[0] with c[0] = 1 */
+            FILL();
+            N_Vector za = alias ? a[0] : a[NV - 1], zb = alias ? b[0] : b[NV - 1];
+            if (nvec < NV || alias) {
+                N_VLinearCombination_Serial(nvec, c, a, za);
+                N_VLinearCombination(nvec, c, b, zb);
+                SAME();
+            }
+            FILL();
+            int ny = nvec < NV ? nvec : NV - 1;
+            N_Vector *ya = a + 1, *yb = b + 1;
+            N_Vector za3[NV] = {a[1], a[2], a[3]}, zb3[NV] = {b[1], b[2], b[3]};
+            N_VScaleAddMulti_Serial(ny, c, a[0], ya, alias ? ya : za3);
+            N_VScaleAddMulti(ny, c, b[0], yb, alias ? yb : zb3);
+            SAME();
+        }
+#undef FILL
+#undef SAME
+out:
+    for (int k = 0; k < NV; k++) {
+        N_VDestroy(a[k]);
+        N_VDestroy(b[k]);
+    }
+    SUNContext_Free(&ctx);
+    return bad;
+}
 
 static int
 rhs_thunk(realtype t, N_Vector y, N_Vector ydot, void *data)
@@ -146,10 +497,14 @@ gr_ode_create(size_t n, gr_ode_rhs_fn f, void *user, const gr_ode_cfg *cfg, doub
         return NULL;
     }
     if (!(o->y = N_VNew_Serial((sunindextype)n, o->ctx))
-        || !(o->atol = N_VNew_Serial((sunindextype)n, o->ctx))) {
+        || !(o->atol = N_VNew_Serial((sunindextype)n, o->ctx))
+        || !(o->dky = N_VNew_Serial((sunindextype)n, o->ctx))) {
         gr_error(GR_ENOMEM, "N_VNew_Serial failed for %zu states: '%s'", n, "N_VNew_Serial");
         goto fail;
     }
+    use_fast_ops(o->y);
+    use_fast_ops(o->atol);
+    use_fast_ops(o->dky); /* CVodeGetDky combines into it with its operations */
     memcpy(N_VGetArrayPointer(o->y), y0, n * sizeof *y0);
     for (size_t i = 0; i < n; i++)
         NV_Ith_S(o->atol, i) = cfg->atol_vec ? cfg->atol_vec[i] : cfg->atol;
@@ -229,7 +584,9 @@ gr_ode_reinit(gr_ode *o, double t, const double *y)
 {
     read_stats(o, &o->done);
     o->done.reinits++;
-    memcpy(N_VGetArrayPointer(o->y), y, o->n * sizeof *y);
+    o->restart_due = false;
+    if (y != N_VGetArrayPointer(o->y)) /* gr_ode_step restarts from the state it holds */
+        memcpy(N_VGetArrayPointer(o->y), y, o->n * sizeof *y);
     o->t = t;
     return check(o, CVodeReInit(o->cv, t, o->y), "CVodeReInit");
 }
@@ -292,6 +649,66 @@ gr_ode_advance_to(gr_ode *o, double tout, double tstop, double *t, double *y, bo
     return GR_OK;
 }
 
+int
+gr_ode_step(gr_ode *o, double tstop, double *t, double *y, bool *root)
+{
+    if (root)
+        *root = false;
+    if (o->restart_due) {
+        o->restart_due = false;
+        int rc = gr_ode_reinit(o, o->t, N_VGetArrayPointer(o->y));
+        if (rc != GR_OK)
+            return rc;
+    }
+    if (!(tstop > o->t))
+        return gr_error(GR_EINVAL, "stop time %.17g s is not after the current time %.17g s: "
+                        "'%s'", tstop, o->t, "gr_ode_step");
+    int rc = check(o, CVodeSetStopTime(o->cv, tstop), "CVodeSetStopTime");
+    if (rc != GR_OK)
+        return rc;
+    realtype tret = o->t;
+    o->cvmsg[0] = '\0';
+    /* CVODE takes its step towards a target beyond the stop time, which bounds it. */
+    int flag = CVode(o->cv, tstop, o->y, &tret, CV_ONE_STEP);
+    memcpy(y, N_VGetArrayPointer(o->y), o->n * sizeof *y);
+    *t = tret;
+    o->t = tret;
+    if (flag < 0) {
+        char name[64];
+        flag_name(flag, name, sizeof name);
+        return gr_error(GR_ESOLVER, "integration failed at %s = %.9g%s (%s%s%s): '%s'",
+                        o->time_name ? o->time_name : "t", tret, o->time_name ? "" : " s", name,
+                        o->cvmsg[0] ? ": " : "", o->cvmsg, "CVode");
+    }
+    if (flag == CV_ROOT_RETURN) {
+        rc = check(o, CVodeGetRootInfo(o->cv, o->roots), "CVodeGetRootInfo");
+        if (rc != GR_OK)
+            return rc;
+        o->done.roots_found++;
+        o->restart_due = true;
+        if (root)
+            *root = true;
+    } else {
+        for (size_t i = 0; i < o->nroots; i++)
+            o->roots[i] = 0;
+    }
+    return GR_OK;
+}
+
+int
+gr_ode_state_at(gr_ode *o, double t, double *y)
+{
+    int flag = CVodeGetDky(o->cv, t, 0, o->dky);
+    memcpy(y, N_VGetArrayPointer(o->dky), o->n * sizeof *y);
+    if (flag < 0) {
+        char name[64];
+        flag_name(flag, name, sizeof name);
+        return gr_error(GR_ESOLVER, "the state at %s = %.17g is outside the last step (%s): "
+                        "'%s'", o->time_name ? o->time_name : "t", t, name, "CVodeGetDky");
+    }
+    return GR_OK;
+}
+
 const int *
 gr_ode_roots_found(const gr_ode *o)
 {
@@ -318,6 +735,7 @@ gr_ode_destroy(gr_ode *o)
     SUNNonlinSolFree(o->nls);
     SUNLinSolFree(o->ls);
     SUNMatDestroy(o->a);
+    N_VDestroy(o->dky);
     N_VDestroy(o->atol);
     N_VDestroy(o->y);
     CVodeFree(&o->cv);
