@@ -242,6 +242,27 @@ settle(run *r, gr_sim_result *out)
     }
 }
 
+/* The outputs of fine sample i, taken at its start from the physical state y there. */
+static void
+observe(run *r, gr_sim_result *out, size_t i, double t, const double *y, double *sum_f,
+        double *sum_d)
+{
+    gr_dyn_out o;
+    gr_dyn_evaluate(r->p, t, y, &o);
+    out->dte_m[i] = o.delta_m;
+    out->mesh_force_n[i] = o.mesh_force_n;
+    for (int c = 0; c < GR_NCH; c++)
+        out->bearing_force_n[c][i] = o.bearing_force_n[c];
+    out->contact_losses += o.pairs_loaded == 0;
+    *sum_f += o.mesh_force_n;
+    *sum_d += o.delta_m;
+}
+
+/* The record: the solver steps freely between switches (each one a stop time and a
+ * restart) and the fine samples are read from its dense output between steps, instead of
+ * stopping it at each of them (65536 a second). The virtual accelerometer of sample i is
+ * the change of velocity over [t_i, t_i+1] divided by dt: the mean acceleration over the
+ * interval (DESIGN.md: point samples of the jumping acceleration would alias). */
 static int
 record(run *r, gr_sim_result *out)
 {
@@ -262,24 +283,83 @@ record(run *r, gr_sim_result *out)
         return gr_error(GR_ENOMEM, "out of memory for %zu samples: '%s'", n, "record");
     long roots0 = r->backlash_roots, broots0 = r->bearing_roots;
     double t0 = r->t, sum_f = 0.0, sum_d = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        gr_dyn_out o;
-        gr_dyn_evaluate(r->p, r->t, r->y, &o);
-        out->dte_m[i] = o.delta_m;
-        out->mesh_force_n[i] = o.mesh_force_n;
-        for (int c = 0; c < GR_NCH; c++)
-            out->bearing_force_n[c][i] = o.bearing_force_n[c];
-        out->contact_losses += o.pairs_loaded == 0;
-        sum_f += o.mesh_force_n;
-        sum_d += o.delta_m;
-        double v0[GR_NCH];
-        for (int c = 0; c < GR_NCH; c++)
-            v0[c] = r->y[GR_VXP + c];
-        int rc = advance_to(r, t0 + (double)(i + 1) * dt);
+    double t_end = t0 + (double)n * dt;
+    const double eps = 1e-9 * r->t_mesh; /* as in advance_to */
+    double v0[GR_NCH];
+    for (int c = 0; c < GR_NCH; c++)
+        v0[c] = r->y[GR_VXP + c];
+    observe(r, out, 0, t0, r->y, &sum_f, &sum_d);
+    size_t i = 0; /* the sample whose interval ends next */
+    while (i < n) {
+        double ts = next_switch(r, r->t);
+        bool at_switch = ts < t_end - eps; /* one within rounding of the end: stop there */
+        double stop = at_switch ? ts : t_end;
+        double ybuf[GR_DYN_NSTATE], tr = gr_ode_time(r->ode);
+        bool root = false, reached = true;
+        int rc = GR_OK;
+        if (stop - r->t <= eps && at_switch) { /* a switch right where we stand: restart */
+            if (r->cfg->nondimensional)
+                gr_dyn_to_nd(r->p, r->y, ybuf);
+            else
+                memcpy(ybuf, r->y, sizeof ybuf);
+            if ((rc = gr_ode_reinit(r->ode, tr, ybuf)) != GR_OK)
+                return fail_with_state(r, rc);
+            r->t = stop;
+            continue;
+        }
+        if (stop - r->t > eps) {
+            r->t_limit = ts * r->wn;
+            rc = gr_ode_step(r->ode, stop * r->wn, &tr, ybuf, &root);
+            reached = !root && tr >= stop * r->wn;
+        } else if (r->cfg->nondimensional) { /* at the end already, to rounding */
+            gr_dyn_to_nd(r->p, r->y, ybuf);
+        } else {
+            memcpy(ybuf, r->y, sizeof ybuf);
+        }
+        /* Every sample boundary the step passed; at the end, the last one too. */
+        while (rc == GR_OK && i < n) {
+            double tb = i + 1 == n ? t_end : t0 + (double)(i + 1) * dt;
+            if (tb * r->wn > tr && !(reached && stop == t_end))
+                break;
+            double yb[GR_DYN_NSTATE], yp[GR_DYN_NSTATE];
+            if ((rc = gr_ode_state_at(r->ode, fmin(tb * r->wn, tr), yb)) != GR_OK)
+                break;
+            if (r->cfg->nondimensional)
+                gr_dyn_from_nd(r->p, yb, yp);
+            else
+                memcpy(yp, yb, sizeof yp);
+            for (int c = 0; c < GR_NCH; c++) {
+                out->accel_m_s2[c][i] = (yp[GR_VXP + c] - v0[c]) / dt;
+                v0[c] = yp[GR_VXP + c];
+            }
+            if (++i < n)
+                observe(r, out, i, tb, yp, &sum_f, &sum_d);
+        }
+        if (r->cfg->nondimensional)
+            gr_dyn_from_nd(r->p, ybuf, r->y);
+        else
+            memcpy(r->y, ybuf, sizeof ybuf);
+        r->t = tr / r->wn;
+        if (rc != GR_OK && check_divergence(r) != GR_OK)
+            return GR_ESOLVER; /* the failure is the divergence's doing: say that */
         if (rc != GR_OK)
+            return fail_with_state(r, rc);
+        if ((rc = check_divergence(r)) != GR_OK)
             return rc;
-        for (int c = 0; c < GR_NCH; c++)
-            out->accel_m_s2[c][i] = (r->y[GR_VXP + c] - v0[c]) / dt;
+        if (root) {
+            const int *which = gr_ode_roots_found(r->ode);
+            for (int k = 0; k < GR_DYN_NROOTS; k++)
+                if (which[k] && k < 2)
+                    r->backlash_roots++;
+                else if (which[k])
+                    r->bearing_roots++;
+            continue; /* gr_ode_step restarts at the root */
+        }
+        if (reached) {
+            r->t = stop; /* exact, whatever the scaling rounded */
+            if (at_switch && (rc = gr_ode_reinit(r->ode, tr, ybuf)) != GR_OK)
+                return fail_with_state(r, rc);
+        }
     }
     out->mean_mesh_force_n = sum_f / (double)n;
     out->mean_dte_m = sum_d / (double)n;
