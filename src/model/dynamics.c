@@ -57,15 +57,30 @@ gr_disc_mass_inertia(double density_kg_m3, double r_o_m, double r_i_m, double wi
     *inertia_kg_m2 = 0.5 * m * (r_o_m * r_o_m + r_i_m * r_i_m);
 }
 
+/* One term of Eq. (9), a cos(w t + phi), and its rate. A zero amplitude costs nothing (the
+ * usual case for the eccentricities): its terms are exact zeros, which add nothing to the
+ * sums, so skipping the sine and cosine leaves the result the same to the bit. */
+static void
+error_term(double a_m, double w_rad_s, double phase_rad, double t, double *e, double *rate)
+{
+    if (a_m == 0.0)
+        return;
+    double arg = w_rad_s * t + phase_rad;
+    *e += a_m * cos(arg);
+    if (rate)
+        *rate -= a_m * w_rad_s * sin(arg);
+}
+
 double
 gr_dyn_error(const gr_dyn_params *p, double t, double *rate)
 {
-    double am = p->w_mesh_rad_s * t, ap = p->w_p_rad_s * t + p->phi_p_rad,
-           ag = p->w_g_rad_s * t + p->phi_g_rad;
+    double e = 0.0, r = 0.0;
+    error_term(p->e_mesh_m, p->w_mesh_rad_s, 0.0, t, &e, rate ? &r : NULL);
+    error_term(p->e_p_m, p->w_p_rad_s, p->phi_p_rad, t, &e, rate ? &r : NULL);
+    error_term(p->e_g_m, p->w_g_rad_s, p->phi_g_rad, t, &e, rate ? &r : NULL);
     if (rate)
-        *rate = -p->e_mesh_m * p->w_mesh_rad_s * sin(am) - p->e_p_m * p->w_p_rad_s * sin(ap)
-                - p->e_g_m * p->w_g_rad_s * sin(ag);
-    return p->e_mesh_m * cos(am) + p->e_p_m * cos(ap) + p->e_g_m * cos(ag);
+        *rate = r;
+    return e;
 }
 
 double
