@@ -23,8 +23,10 @@
 #include <sndfile.h>
 
 #include <errno.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -174,7 +176,22 @@ sf_source_read(gr_source *base, double *buf, size_t max, size_t *got)
                         s->path);
     int ch = base->info.channels;
     long long first = base->info.frames - s->left; /* frame of buf[0], from 0 */
-    for (sf_count_t i = 0; i < n * ch; i++) {
+    /* The check of every sample, in one pass without a division per sample (it was a fifth
+     * of `analyze`'s time); only a block that fails it is walked again to name the sample. */
+    double lim[GR_REC_MAX_CHANNELS]; /* a bound on |v| a little inside the exact test's */
+    for (int c = 0; c < ch && c < GR_REC_MAX_CHANNELS; c++) {
+        double k = base->scale ? fabs(base->scale[c]) : 0;
+        lim[c] = k == 0 ? DBL_MAX : GR_REC_SAMPLE_MAX_ABS / k * (1.0 - 1e-9);
+    }
+    bool ok = ch <= GR_REC_MAX_CHANNELS;
+    for (sf_count_t f = 0; f < n && ok; f++) {
+        const double *v = buf + f * ch;
+        bool fine = true;
+        for (int c = 0; c < ch; c++)
+            fine &= fabs(v[c]) <= lim[c]; /* false for a NaN or an infinity too */
+        ok = fine;
+    }
+    for (sf_count_t i = 0; !ok && i < n * ch; i++) {
         long long frame = first + (long long)(i / ch);
         if (!isfinite(buf[i]))
             return gr_error(GR_EFORMAT, "recording holds a non-finite sample at frame %lld "
