@@ -106,8 +106,16 @@ static void
 process_block(gr_spectrum *s)
 {
     size_t n = s->cfg.nfft, nb = n / 2 + 1;
-    double mean = 0;
-    for (size_t i = 0; i < n; i++)
+    /* Four partial sums: one running sum is a chain of dependent additions, and it was
+     * the slowest loop of `analyze` (nfft is a multiple of 4 in practice; the rest is
+     * summed after). */
+    double part[4] = {0, 0, 0, 0};
+    size_t n4 = n - n % 4;
+    for (size_t i = 0; i < n4; i += 4)
+        for (int j = 0; j < 4; j++)
+            part[j] += s->buf[i + (size_t)j];
+    double mean = (part[0] + part[1]) + (part[2] + part[3]);
+    for (size_t i = n4; i < n; i++)
         mean += s->buf[i];
     mean /= (double)n;
     for (size_t i = 0; i < n; i++)
