@@ -404,6 +404,15 @@ gr_rec_reader_read(gr_rec_reader *r, double *frames, size_t max, size_t *got)
     size_t done = 0;
     *got = 0;
     int fc = rec->file_channels;
+    /* The channels' places and scales in locals: through rec the compiler must reload them
+     * for every sample, since the frames written might alias them. */
+    size_t nch = rec->nch, idx[GR_REC_MAX_CHANNELS];
+    double scale[GR_REC_MAX_CHANNELS], hi = r->clip_level, lo = -r->clip_level - r->clip_lsb;
+    long long clipped[GR_REC_MAX_CHANNELS] = {0};
+    for (size_t k = 0; k < nch; k++) {
+        idx[k] = (size_t)(rec->ch[k].index - 1);
+        scale[k] = rec->ch[k].scale;
+    }
     while (done < max) {
         size_t want = max - done < READ_BLOCK ? max - done : READ_BLOCK, n = 0;
         int rc = r->src->read(r->src, r->buf, want, &n);
@@ -413,16 +422,17 @@ gr_rec_reader_read(gr_rec_reader *r, double *frames, size_t max, size_t *got)
             break;
         for (size_t i = 0; i < n; i++) {
             const double *in = r->buf + i * (size_t)fc;
-            double *out = frames + (done + i) * rec->nch;
-            for (size_t k = 0; k < rec->nch; k++) {
-                double v = in[rec->ch[k].index - 1];
-                if (v >= r->clip_level || v <= -r->clip_level - r->clip_lsb)
-                    r->clipped[k]++;
-                out[k] = v * rec->ch[k].scale;
+            double *out = frames + (done + i) * nch;
+            for (size_t k = 0; k < nch; k++) {
+                double v = in[idx[k]];
+                clipped[k] += v >= hi || v <= lo;
+                out[k] = v * scale[k];
             }
         }
         done += n;
     }
+    for (size_t k = 0; k < nch; k++)
+        r->clipped[k] += clipped[k];
     r->frames_read += (long long)done;
     *got = done;
     return GR_OK;
