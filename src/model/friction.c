@@ -75,11 +75,8 @@ gr_mu_xu_authors(double p_h_gpa, double sr, double eta_mpa_s, double v_e_m_s, do
     const double *b = gr_xu_coefficients;
     double x = fabs(sr) * p_h_gpa * log10(eta_mpa_s);
     double f = b[0] + b[3] * x + b[4] * exp(-x) + b[8] * exp(s_um);
-    /* The product of powers as one exponential of logarithms: the same law to rounding, at
-     * a third of the cost (the dynamics evaluates it for every loaded pair at every
-     * right-hand side). A zero SR or pressure gives log 0 = -inf and mu = 0, as pow did. */
-    return exp(f + b[1] * log(p_h_gpa) + b[2] * log(fabs(sr)) + b[5] * log(v_e_m_s)
-               + b[6] * log(eta_mpa_s) + b[7] * log(r_m));
+    return exp(f) * pow(p_h_gpa, b[1]) * pow(fabs(sr), b[2]) * pow(v_e_m_s, b[5])
+           * pow(eta_mpa_s, b[6]) * pow(r_m, b[7]);
 }
 
 /* ---- SI boundary ---- */
