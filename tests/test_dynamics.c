@@ -21,6 +21,8 @@
 #include "gearrig/simulate.h"
 #include "gearrig/units.h"
 
+#include <stdint.h>
+
 typedef struct {
     gr_gearset gs;
     gr_dyn_params p;
@@ -253,6 +255,37 @@ test_dimensionless_form_gives_the_same_physical_answer(void **state)
     gr_sim_result_free(&b);
 }
 
+/* The dimensionless right-hand side keeps its coefficients between calls while the
+ * parameters stay the same: one that changes (the damping, the backlash, the load, as a
+ * sweep changes them) must be seen at once. Reference: the dimensional form, scaled by hand
+ * (accelerations over b_c w_n^2), which has no such cache. */
+static void
+test_dimensionless_rhs_follows_a_changed_parameter(void **state)
+{
+    fixture *f = *state;
+    gr_dyn_params a = f->p, b = f->p;
+    b.c_mesh_N_s_m *= 3.0;
+    b.b_mesh_m *= 0.5;
+    b.f0_n *= 1.7;
+    double y[GR_DYN_NSTATE], yb[GR_DYN_NSTATE];
+    gr_dyn_static_state(&f->p, y);
+    y[GR_VQ] = 0.01; /* a relative velocity, so that the damping shows */
+    y[GR_Q] += 1e-6;
+    const gr_dyn_params *seq[4] = {&a, &b, &a, &b};
+    for (int k = 0; k < 4; k++) {
+        const gr_dyn_params *p = seq[k];
+        double wn = gr_dyn_wn(p), t = 1.3e-4;
+        double yd[GR_DYN_NSTATE], ybd[GR_DYN_NSTATE];
+        gr_dyn_to_nd(p, y, yb);
+        assert_int_equal(gr_dyn_rhs(t, y, yd, (void *)(uintptr_t)p), 0);
+        assert_int_equal(gr_dyn_rhs_nd(t * wn, yb, ybd, (void *)(uintptr_t)p), 0);
+        for (int i = GR_VXP; i < GR_DYN_NSTATE; i++) {
+            double expect = yd[i] / (GR_DYN_BC_M * wn * wn);
+            tu_assert_near(ybd[i], expect, 1e-9 * (fabs(expect) + 1.0));
+        }
+    }
+}
+
 static void
 test_halving_the_tolerance_changes_the_answer_by_less_than_it(void **state)
 {
@@ -374,6 +407,7 @@ main(void)
         T(test_forced_response_matches_the_closed_form_steady_state),
         T(test_undamped_motion_keeps_its_energy),
         T(test_dimensionless_form_gives_the_same_physical_answer),
+        T(test_dimensionless_rhs_follows_a_changed_parameter),
         T(test_halving_the_tolerance_changes_the_answer_by_less_than_it),
         T(test_light_load_and_large_error_separate_the_teeth),
         T(test_smoothed_dead_zone_stays_within_half_its_width),

@@ -220,27 +220,66 @@ gr_dyn_from_nd(const gr_dyn_params *p, const double *ybar, double *y)
     }
 }
 
+/* The dimensionless coefficients of gr_dyn_rhs_nd, computed from the parameters they
+ * depend on and kept for the next call while those stay the same (6 square roots, 2
+ * trigonometric calls and a dozen divisions that were repeated at every right-hand side
+ * of a sweep). The key is the parameters themselves, compared exactly, so a caller that changes
+ * one (a sweep setting Omega, the damping, a clearance) gets new coefficients, and the
+ * formulas are the same ones, so the results are too, to the bit. One cache per thread. */
+typedef struct {
+    double key[17];
+    bool valid;
+    double k_mean, wn, sa, ca, r_p, r_g, wb_p, wb_g, zb_p, zb_g, zeta_m, bb, b, F0, mep, meg;
+} nd_coefs;
+
+static _Thread_local nd_coefs nd_cache;
+
+static void
+nd_coefs_of(const gr_dyn_params *p)
+{
+    const double key[17] = {p->k_const_N_per_m, p->k_mean_N_per_m, p->m_e_kg, p->alpha_w_rad,
+                            p->m_p_kg, p->m_g_kg, p->k_bearing_N_per_m, p->c_bearing_p_N_s_m,
+                            p->c_bearing_g_N_s_m, p->c_mesh_N_s_m, p->b_bearing_m, p->b_mesh_m,
+                            p->f0_n, p->i_p_kg_m2, p->rb_p_m, p->i_g_kg_m2, p->rb_g_m};
+    nd_coefs *C = &nd_cache;
+    if (C->valid && memcmp(C->key, key, sizeof key) == 0)
+        return;
+    memcpy(C->key, key, sizeof key);
+    const double bc = GR_DYN_BC_M;
+    double k_mean = p->k_const_N_per_m > 0.0 ? p->k_const_N_per_m : p->k_mean_N_per_m;
+    double wn = sqrt(k_mean / p->m_e_kg);
+    C->k_mean = k_mean;
+    C->wn = wn;
+    C->sa = sin(p->alpha_w_rad);
+    C->ca = cos(p->alpha_w_rad);
+    C->r_p = p->m_p_kg / p->m_e_kg;
+    C->r_g = p->m_g_kg / p->m_e_kg;
+    C->wb_p = sqrt(p->k_bearing_N_per_m / p->m_p_kg) / wn; /* W_p */
+    C->wb_g = sqrt(p->k_bearing_N_per_m / p->m_g_kg) / wn;
+    C->zb_p = p->c_bearing_p_N_s_m / (2.0 * sqrt(p->k_bearing_N_per_m * p->m_p_kg));
+    C->zb_g = p->c_bearing_g_N_s_m / (2.0 * sqrt(p->k_bearing_N_per_m * p->m_g_kg));
+    C->zeta_m = p->c_mesh_N_s_m / (2.0 * sqrt(k_mean * p->m_e_kg));
+    C->bb = p->b_bearing_m / bc;
+    C->b = p->b_mesh_m / bc;
+    C->F0 = p->f0_n / (k_mean * bc);
+    C->mep = p->i_p_kg_m2 / (p->rb_p_m * p->rb_p_m);
+    C->meg = p->i_g_kg_m2 / (p->rb_g_m * p->rb_g_m);
+    C->valid = true;
+}
+
 int
 gr_dyn_rhs_nd(double tau, const double *yb, double *ybd, void *params)
 {
     const gr_dyn_params *p = params;
     const double bc = GR_DYN_BC_M;
-    double k_mean = p->k_const_N_per_m > 0.0 ? p->k_const_N_per_m : p->k_mean_N_per_m;
-    double wn = sqrt(k_mean / p->m_e_kg);
+    nd_coefs_of(p);
+    const nd_coefs *C = &nd_cache;
+    double k_mean = C->k_mean, wn = C->wn;
     double t = tau / wn; /* physical time, for the mesh phase and Eq. (9) */
-    double sa = sin(p->alpha_w_rad), ca = cos(p->alpha_w_rad);
-
-    /* Dimensionless coefficients. */
-    double r_p = p->m_p_kg / p->m_e_kg, r_g = p->m_g_kg / p->m_e_kg;
-    double wb_p = sqrt(p->k_bearing_N_per_m / p->m_p_kg) / wn;  /* W_p */
-    double wb_g = sqrt(p->k_bearing_N_per_m / p->m_g_kg) / wn;
-    double zb_p = p->c_bearing_p_N_s_m / (2.0 * sqrt(p->k_bearing_N_per_m * p->m_p_kg));
-    double zb_g = p->c_bearing_g_N_s_m / (2.0 * sqrt(p->k_bearing_N_per_m * p->m_g_kg));
-    double zeta_m = p->c_mesh_N_s_m / (2.0 * sqrt(k_mean * p->m_e_kg));
-    double bb = p->b_bearing_m / bc, b = p->b_mesh_m / bc;
-    double F0 = p->f0_n / (k_mean * bc);
-    double mep = p->i_p_kg_m2 / (p->rb_p_m * p->rb_p_m),
-           meg = p->i_g_kg_m2 / (p->rb_g_m * p->rb_g_m);
+    double sa = C->sa, ca = C->ca;
+    double r_p = C->r_p, r_g = C->r_g, wb_p = C->wb_p, wb_g = C->wb_g, zb_p = C->zb_p,
+           zb_g = C->zb_g, zeta_m = C->zeta_m, bb = C->bb, b = C->b, F0 = C->F0, mep = C->mep,
+           meg = C->meg;
 
     double edot_dim, ebar = gr_dyn_error(p, t, &edot_dim) / bc;
     double ebar_dot = edot_dim / (bc * wn);
