@@ -234,6 +234,29 @@ test_a_csv_on_stdout_is_alone_there(void **state)
     tu_run_free(&r);
 }
 
+/* The default is two chains, whatever the threads: the same table as --chains 2 on one
+ * thread, and a one-step sweep (which cannot hold two) runs as one chain. */
+static void
+test_the_default_is_two_chains_and_one_for_one_step(void **state)
+{
+    (void)state;
+    const char *g = "configs/gmbp.ini";
+    tu_result a = sweep4(g, "--csv", "-", NULL, NULL);
+    tu_result b = sweep4(g, "--csv", "-", "--chains", "2");
+    assert_int_equal(a.status, 0);
+    assert_int_equal(b.status, 0);
+    assert_string_equal(a.out, b.out);
+    const char *one[] = {"sweep", g, "--param", "damping", "--from", "0.05", "--to", "0.05",
+                         "--steps", "1", "--omega", "1.1", "--transient-periods", "20",
+                         "--sample-periods", "32", "--csv", "-", NULL};
+    tu_result c = run_args(one);
+    assert_int_equal(c.status, 0);
+    tu_assert_contains(c.out, "0.050000000000000003,up,");
+    tu_run_free(&a);
+    tu_run_free(&b);
+    tu_run_free(&c);
+}
+
 /* With a 20-period transient the GMBP at Omega 1 is still contracting: lambda_max about
  * -0.17 per period, far beyond its standard error, while its section does not repeat. A
  * torus has lambda_max = 0, so the documented rule's "quasi-periodic" is kept with a
@@ -297,6 +320,7 @@ main(void)
         cmocka_unit_test(test_a_journal_resumes_only_the_same_config_and_load),
         cmocka_unit_test(test_a_failed_point_shows_dashes_for_its_dte_range),
         cmocka_unit_test(test_a_csv_on_stdout_is_alone_there),
+        cmocka_unit_test(test_the_default_is_two_chains_and_one_for_one_step),
         cmocka_unit_test(test_a_quasi_periodic_point_with_a_clearly_negative_exponent_is_flagged),
         cmocka_unit_test(test_orbit_refuses_too_few_periods_and_names_each_option),
     };

@@ -76,7 +76,11 @@ static const cli_option sweep_opts[] = {
      .help = "OpenMP threads, 0 to 1024 (default 0: all); results do not\n"
              "depend on it"},
     {.name = "chains", .kind = CLI_INT, .offset = O(chains), .min = 1, .max = SWEEP_STEPS_MAX,
-     .label = "--chains C", .help = "continuation chains per direction (default 1)"},
+     .label = "--chains C",
+     .help = "continuation chains per direction (default 2; 1 for one\n"
+             "step): contiguous parts of the range, each from the static\n"
+             "equilibrium, so that two threads work at once; results\n"
+             "depend on C, never on --threads (1: one unbroken chain)"},
     {.name = "journal", .kind = CLI_STRING, .offset = O(journal), .label = "--journal FILE",
      .help = "append finished points to FILE and resume from it after an\n"
              "interruption (one FILE per MPI rank: the rank is appended);\n"
@@ -97,6 +101,8 @@ static const cli_option sweep_opts[] = {
              "outputs as class failed with their message either way)"},
 };
 #undef O
+
+#define SWEEP_DEFAULT_CHAINS 2L
 
 /* The help texts name these limits. */
 _Static_assert(SWEEP_STEPS_MAX == 1000000L && GR_SWEEP_THREADS_MAX == 1024
@@ -119,7 +125,7 @@ usage(int status)
            "the parameter, the motion after a transient, sampled once per mesh period, its\n"
            "class (period-n up to 16, quasi-periodic, chaotic) and, with --lyapunov, its\n"
            "largest Lyapunov exponent per unit of dimensionless time and per mesh period.\n"
-           "Each point continues from its neighbour's final state.\n\n");
+           "Each point continues from its neighbour's final state, within its chain.\n\n");
     cli_opts_help(&sweep_cmd, 21);
     return CLI_EXIT_OK;
 }
@@ -259,7 +265,7 @@ static int
 sweep_main(int argc, char **argv)
 {
     options opt = {.from = NAN, .to = NAN, .omega = NAN, .transient = 300, .samples = 100,
-                 .chains = 1, .lyap_periods = -1};
+                 .chains = 0, .lyap_periods = -1};
     int optend, bad = cli_opts_parse(&sweep_cmd, argc, argv, &opt, &optend);
     if (bad != CLI_OPTS_GO)
         return bad;
@@ -271,7 +277,11 @@ sweep_main(int argc, char **argv)
     if (argc - optend != 1 || !param || isnan(from) || isnan(to) || opt.steps == 0)
         return usage(CLI_EXIT_USAGE);
     long steps = opt.steps;
-    if (opt.chains > steps)
+    /* Two chains by default: one for each of two threads, and the same whatever the
+     * thread count, so that the output does not depend on it. */
+    if (opt.chains == 0)
+        opt.chains = steps >= SWEEP_DEFAULT_CHAINS ? SWEEP_DEFAULT_CHAINS : steps;
+    else if (opt.chains > steps)
         return cli_usage_error("sweep", "--chains must be a whole number from 1 to %ld: '%ld'",
                                steps, opt.chains);
     /* "up" and "down" name the way the parameter goes: from --from up to --to, so a range
