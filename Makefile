@@ -117,7 +117,7 @@ $(DEPS_INSTALL_OK): $(DEPS_LIST) mk/check-deps.sh
 	@touch $@
 
 deps:
-	@GR_DEPS_ROLES='build test install format fuzz' sh mk/check-deps.sh --install $(CC)
+	@GR_DEPS_ROLES='build test install format fuzz bench' sh mk/check-deps.sh --install $(CC)
 
 $(BUILD)/%.o: %.c | $(DEPS_OK)
 	@mkdir -p $(@D)
@@ -175,7 +175,8 @@ rigdata: all
 	@sh mk/rigdata.sh
 
 bench: all
-	@sh mk/bench.sh
+	@GR_DEPS_ROLES='build bench' sh mk/check-deps.sh --install $(CC)
+	@LIBS='$(LIBS)' sh mk/bench.sh
 
 # The parsers fuzzed (tests/fuzz/README.md): the library built again with clang's coverage and
 # sanitizers in $(BUILD)/fuzz, then each target run FUZZ_SECONDS from its seed corpus.

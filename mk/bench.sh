@@ -2,8 +2,10 @@
 # mk/bench.sh: the speed figures the issues name, printed, never asserted (`make bench`).
 #
 # Each section times one capability on this machine and prints its figure with units.
-# Timing uses the shell's clock around whole commands; figures vary with the machine and
-# its load, which is why no test ever fails on them.
+# Timing uses the shell's clock or GNU time around whole commands; figures vary with the
+# machine and its load, which is why no test ever fails on them. The last section prints
+# the table of issue 19: each figure beside its anchor (scipy, measured in the same run)
+# and its goal.
 set -eu
 GEARRIG=${GEARRIG:-./gearrig}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/gearrig-bench.XXXXXX")
@@ -35,22 +37,6 @@ t1=$(now_ns)
 echo "stiffness: $(( (t1 - t0) / 20000 )) us per pair of 'gearrig stiffness' runs," \
      "both designs' tables at 720 samples (20 runs)"
 
-# section: the four CL-100 records (issue 5): two designs x two conditions of Table 8, each
-# 2 s at 4096 Hz after its transient, on one core (the runs are sequential). The program
-# prints each run's solver time and step count; the wall time of the four is the figure.
-simdir="$tmp/sim"
-mkdir -p "$simdir"
-t0=$(now_ns)
-"$GEARRIG" simulate configs/gmbp.ini -o "$simdir" >"$tmp/sim-gmbp.txt"
-"$GEARRIG" simulate configs/osg.ini -o "$simdir" >"$tmp/sim-osg.txt"
-t1=$(now_ns)
-steps=$(cat "$tmp/sim-gmbp.txt" "$tmp/sim-osg.txt" | sed -n 's/.*solver: \([0-9]*\) steps.*/\1/p' |
-        awk '{ s += $1 } END { print s }')
-ms=$(( (t1 - t0) / 1000000 ))
-echo "simulate: $ms ms wall for the four CL-100 records (GMBP and OSG, conditions 1 and 2; target < 5000 ms; a loaded machine inflates it: the lines below give each run's CPU time)"
-echo "simulate: $steps solver steps in all, $(( steps * 1000 / (ms > 0 ? ms : 1) )) steps per second"
-grep -h "solver:" "$tmp/sim-gmbp.txt" "$tmp/sim-osg.txt" | sed 's/^ */simulate:   /'
-
 # section: sweeps and Lyapunov exponents (src/solve: poincare, lyapunov, sweep). No command
 # exposes the generic engine yet (`gearrig sweep` waits for the gear model), so a small
 # program is compiled here against libgearrig.a: Lorenz's exponent over 1000 time units, and
@@ -62,8 +48,12 @@ grep -h "solver:" "$tmp/sim-gmbp.txt" "$tmp/sim-osg.txt" | sed 's/^ */simulate: 
 # OMP_WAIT_POLICY=passive: an idle thread sleeps instead of spinning. On a machine shared
 # with other jobs, a spinning thread takes CPU from the busy one; here 2 threads were then
 # slower than 1 (32 % efficiency against 77 % passive, same load).
-libs=$(awk '!/^[ \t]*#/ && NF && $2 == "build" { for (i = 4; i <= NF; i++) \
-           if ($i != "-") printf "%s ", $i }' mk/deps.txt)
+# The link flags of the helper programs: the Makefile's (`make bench` passes LIBS), else
+# pkg-config's for the pc:MODULE entries of mk/deps.txt and the written ones.
+libs=${LIBS:-$(awk '!/^[ \t]*#/ && NF && $2 == "build" { for (i = 4; i <= NF; i++) \
+           if ($i != "-") printf "%s ", $i }' mk/deps.txt | tr ' ' '\n' |
+           while read -r f; do case "$f" in pc:*) pkg-config --libs "${f#pc:}";; *) echo "$f";; esac; done |
+           tr '\n' ' ')}
 cat >"$tmp/bench_sweep.c" <<'CEOF'
 #include "gearrig/sweep.h"
 #include "gearrig/error.h"
@@ -172,13 +162,32 @@ t2=$(now_ns)
 per=$(( ((t2 - t1) - (t1 - t0)) / 99998 ))
 echo "friction: ${per} ns per position along the path (load share, contact, four models), OSG, from 100000 vs 2 positions"
 
-# section: analysis of recordings (issue 6). A 1-hour, 4-channel float WAV at 4096 Hz (mesh
-# lines and noise, 236 MB) is written through gearrig's own recording writer, then
-# 'gearrig analyze --json' runs on it: samples per second per core (all channels' samples
-# over the process's user + system CPU time) and peak resident memory (GNU time's %M, the
-# kernel's VmHWM). Targets: >= 50 M samples/s per core, < 64 MB whatever the length.
-sig_libs=$(awk '!/^[ \t]*#/ && NF && $2 == "build" { for (i = 4; i <= NF; i++) \
-               if ($i != "-") printf "%s ", $i }' mk/deps.txt)
+# ---- the speed table of issue 19: each figure beside its anchor and its goal ----
+#
+# Figures are CPU time (user + system, GNU time) where the goal is per core, and wall time
+# where it is per run; on a machine shared with other jobs the wall times stretch, the CPU
+# times much less, and the instruction counts in the README not at all. The anchors in
+# scipy (Debian's python3-scipy, run with /usr/bin/python3) are measured here in the same
+# run; `make bench` installs it where it can (mk/deps.txt, role bench).
+PY=/usr/bin/python3
+have_scipy=no
+if [ -x "$PY" ] && "$PY" -c 'import scipy.signal, scipy.integrate, scipy.io.wavfile' 2>/dev/null; then
+    have_scipy=yes
+fi
+table="$tmp/table.txt"
+: >"$table"
+row() { printf '%-34s | %-44s | %-34s | %s\n' "$1" "$2" "$3" "$4" >>"$table"; }
+# timed FILE CMD...: run CMD, leave "wall user sys max_rss_kB" in FILE
+timed() {
+    out=$1; shift
+    /usr/bin/time -f '%e %U %S %M' -o "$out" "$@"
+}
+libs_all=$libs
+
+# section: analyze of a 1 h, 4-channel float WAV at 4096 Hz (59 M samples: mesh lines and
+# noise, 236 MB, written through gearrig's own recording writer); samples per second per
+# core over the whole process's CPU time, and its peak resident memory. Anchor:
+# scipy.signal.welch with the same window, block and overlap on the same file.
 cat >"$tmp/bench_rec.c" <<'CEOF'
 #include "gearrig/error.h"
 #include "gearrig/recording.h"
@@ -219,48 +228,192 @@ main(int argc, char **argv)
     return 0;
 }
 CEOF
+cat >"$tmp/welch.py" <<'PYEOF'
+# The anchor of `gearrig analyze`: the same spectra (Hann, 8192 points, 50 % overlap,
+# block mean removed) by scipy.signal.welch on the same file; CPU time and peak memory.
+import resource, sys, time
+import scipy.io.wavfile, scipy.signal
+t0 = time.process_time()
+fs, x = scipy.io.wavfile.read(sys.argv[1], mmap=False)
+f, p = scipy.signal.welch(x, fs=fs, window="hann", nperseg=8192, noverlap=4096,
+                          detrend="constant", scaling="spectrum", axis=0)
+cpu = time.process_time() - t0
+rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+print("%.3f %.1f %d" % (cpu, rss_mb, x.size))
+PYEOF
+samples=$((3600 * 4096 * 4))
 if cc -std=c11 -O2 -D_POSIX_C_SOURCE=200809L -Iinclude "$tmp/bench_rec.c" libgearrig.a \
-        $sig_libs -lm -o "$tmp/bench_rec" && "$tmp/bench_rec" "$tmp"; then
-    samples=$((3600 * 4096 * 4))
-    if [ -x /usr/bin/time ]; then
-        /usr/bin/time -f '%U %S %e %M' -o "$tmp/analyze.time" \
-            "$GEARRIG" analyze --json "$tmp/hour.ini" >/dev/null
-        read -r user sys wall rss_kb <"$tmp/analyze.time"
-        awk -v n=$samples -v u="$user" -v s="$sys" -v w="$wall" -v m="$rss_kb" 'BEGIN {
-            cpu = u + s; if (cpu <= 0) cpu = 0.01
-            printf "analyze: %.1f M samples/s per core (%d samples, 1 h x 4 channels at 4096 Hz, "\
-                   "%.2f s CPU, %.2f s wall); peak RSS %.1f MB (targets >= 50 M/s, < 64 MB)\n",
-                   n / cpu / 1e6, n, cpu, w, m / 1024 }'
-        /usr/bin/time -f '%U %S %e %M' -o "$tmp/analyze_dn.time" \
-            "$GEARRIG" analyze --json --denoise "$tmp/hour.ini" >/dev/null
-        read -r user sys wall rss_kb <"$tmp/analyze_dn.time"
-        awk -v n=$samples -v u="$user" -v s="$sys" -v m="$rss_kb" 'BEGIN {
-            cpu = u + s; if (cpu <= 0) cpu = 0.01
-            printf "analyze --denoise: %.1f M samples/s per core, peak RSS %.1f MB\n",
-                   n / cpu / 1e6, m / 1024 }'
-    else
-        t0=$(now_ns)
-        "$GEARRIG" analyze --json "$tmp/hour.ini" >/dev/null
-        t1=$(now_ns)
-        echo "analyze: $(( samples * 1000 / ((t1 - t0) / 1000000 + 1) / 1000000 )) M samples/s" \
-             "(wall clock; GNU time not installed, so no peak RSS)"
+        $libs_all -fopenmp -lm -o "$tmp/bench_rec" && "$tmp/bench_rec" "$tmp"; then
+    timed "$tmp/an.t" "$GEARRIG" analyze --json "$tmp/hour.ini" >/dev/null
+    read -r wall user sys rss <"$tmp/an.t"
+    an=$(awk -v n=$samples -v u="$user" -v s="$sys" -v w="$wall" -v m="$rss" 'BEGIN {
+        c = u + s; if (c <= 0) c = 0.01
+        printf "%.0f M samples/s per core, %.1f MB (%.2f s CPU, %.2f s wall)", n / c / 1e6, m / 1024, c, w }')
+    echo "analyze: $an"
+    anchor="not run (no /usr/bin/python3 with scipy)"
+    if [ $have_scipy = yes ] && "$PY" "$tmp/welch.py" "$tmp/hour.wav" >"$tmp/welch.out" 2>"$tmp/welch.err"; then
+        read -r wcpu wrss _ <"$tmp/welch.out"
+        anchor=$(awk -v n=$samples -v c="$wcpu" -v m="$wrss" -v u="$user" -v s="$sys" 'BEGIN {
+            printf "welch %.0f M/s, %.0f MB: %.1fx slower", n / c / 1e6, m, c / (u + s) }')
+    elif [ $have_scipy = yes ]; then
+        anchor="welch failed: $(tail -1 "$tmp/welch.err")"
     fi
+    echo "analyze: anchor scipy.signal.welch: $anchor"
+    row "analyze, 1 h 4-ch float WAV" "$an" "$anchor" ">= 150 M samples/s per core, < 64 MB"
     rm -f "$tmp/hour.wav" "$tmp/hour.ini"
 fi
 
+# section: simulate, the four CL-100 records (two designs x two conditions of Table 8, each
+# 2 s at 4096 Hz after its transient), one core. The figure is simulated seconds (records
+# and transients) per CPU second and per wall second of the two whole runs. Anchor: scipy's
+# RK45 on the same kind of model (the 10 states, the config's masses, bearings, damping and
+# exact mesh stiffness table, no friction; a program built here prints them), over 0.02 s.
+simdir="$tmp/sim"
+mkdir -p "$simdir"
+timed "$tmp/sim1.t" "$GEARRIG" simulate configs/gmbp.ini -o "$simdir" >"$tmp/sim-gmbp.txt"
+timed "$tmp/sim2.t" "$GEARRIG" simulate configs/osg.ini -o "$simdir" >"$tmp/sim-osg.txt"
+simulated=$(cat "$tmp/sim-gmbp.txt" "$tmp/sim-osg.txt" |
+            sed -n 's/.*transient \([0-9.]*\) s.*/\1/p' | awk '{ s += $1 + 2 } END { print s }')
+read -r w1 u1 s1 _ <"$tmp/sim1.t"
+read -r w2 u2 s2 _ <"$tmp/sim2.t"
+counts=$(cat "$tmp/sim-gmbp.txt" "$tmp/sim-osg.txt" |
+         sed -n 's/.*solver: \([0-9]*\) steps, \([0-9]*\) rhs evaluations, \([0-9]*\) restarts.*/\1 \2 \3/p' |
+         awk '{ a += $1; b += $2; c += $3 } END { printf "%d k steps, %d k RHS, %d restarts", a / 1000, b / 1000, c }')
+sim=$(awk -v t="$simulated" -v u="$u1 $u2" -v s="$s1 $s2" -v w="$w1 $w2" 'BEGIN {
+    split(u, U, " "); split(s, S, " "); split(w, W, " ")
+    c = U[1] + U[2] + S[1] + S[2]; ww = W[1] + W[2]
+    printf "%.2f sim s per CPU s (%.2f per wall s; %.2f s CPU)", t / c, t / ww, c }')
+echo "simulate: $sim; $counts for the four"
+cat >"$tmp/bench_params.c" <<'CEOF'
+/* The GMBP's model at condition 1 for the scipy anchor: parameters, then the mesh table. */
+#include "gearrig/dynamics.h"
+#include "gearrig/error.h"
+#include <stdio.h>
+int
+main(void)
+{
+    static gr_gearset gs;
+    gr_dyn_params p;
+    gr_mesh *m;
+    if (gr_gearset_load("configs/gmbp.ini", &gs) != GR_OK
+        || gr_dyn_params_from_gearset(&gs, "1", &p, &m) != GR_OK) {
+        fprintf(stderr, "%s\n", gr_errmsg());
+        return 1;
+    }
+    double y[GR_DYN_NSTATE];
+    gr_dyn_static_state(&p, y);
+    printf("%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", p.m_p_kg,
+           p.m_g_kg, p.m_e_kg, p.k_bearing_N_per_m, p.c_bearing_p_N_s_m, p.c_bearing_g_N_s_m,
+           p.c_mesh_N_s_m, p.alpha_w_rad, p.f0_n, p.w_mesh_rad_s, gs.solver.rtol,
+           gs.solver.atol_m);
+    for (int i = 0; i < GR_DYN_NSTATE; i++)
+        printf("%.17g ", y[i]);
+    printf("\n");
+    const gr_mesh_table *t = gr_mesh_get_table(m);
+    for (size_t i = 0; i < t->n; i++)
+        printf("%.17g\n", t->state[i].mesh_stiffness_N_per_m);
+    gr_mesh_destroy(m);
+    return 0;
+}
+CEOF
+cat >"$tmp/rk45.py" <<'PYEOF'
+# The anchor of `gearrig simulate`: the 10-state lateral-torsional model (Eqs. 10-12, no
+# friction, no errors) with the config's parameters and exact mesh stiffness table,
+# integrated by scipy's RK45 at the config's tolerances over 0.02 s; simulated s per CPU s.
+import sys, time
+import numpy as np
+from scipy.integrate import solve_ivp
+rows = open(sys.argv[1]).read().split("\n")
+mp, mg, me, kb, cbp, cbg, cm, a, f0, wm, rtol, atol = map(float, rows[0].split())
+y0 = np.array(list(map(float, rows[1].split())))
+k = np.array([float(r) for r in rows[2:] if r.strip()])
+n, tm = len(k), 2 * np.pi / wm
+sa, ca = np.sin(a), np.cos(a)
+def rhs(t, y):
+    s = (t / tm) % 1.0
+    i = int(s * n) % n
+    f = s * n - int(s * n)
+    km = (1 - f) * k[i] + f * k[(i + 1) % n]
+    d = (y[0] - y[2]) * sa - (y[1] - y[3]) * ca + y[4]
+    dd = (y[5] - y[7]) * sa - (y[6] - y[8]) * ca + y[9]
+    F = km * d + cm * dd
+    return [y[5], y[6], y[7], y[8], y[9],
+            (-kb * y[0] - cbp * y[5] - F * sa) / mp, (-kb * y[1] - cbp * y[6] + F * ca) / mp,
+            (-kb * y[2] - cbg * y[7] + F * sa) / mg, (-kb * y[3] - cbg * y[8] - F * ca) / mg,
+            (f0 - F) / me]
+atols = np.array([atol] * 5 + [atol * wm] * 5)
+t0 = time.process_time()
+r = solve_ivp(rhs, (0.0, 0.02), y0, method="RK45", rtol=rtol, atol=atols, max_step=tm / 8)
+cpu = time.process_time() - t0
+print("%.4f %d %d" % (0.02 / cpu, r.nfev, r.t.size))
+PYEOF
+anchor="not run (no /usr/bin/python3 with scipy)"
+if [ $have_scipy = yes ] && cc -std=c11 -O2 -D_POSIX_C_SOURCE=200809L -Iinclude \
+        "$tmp/bench_params.c" libgearrig.a $libs_all -fopenmp -lm -o "$tmp/bench_params" \
+        && "$tmp/bench_params" >"$tmp/params.txt" \
+        && "$PY" "$tmp/rk45.py" "$tmp/params.txt" >"$tmp/rk45.out" 2>"$tmp/rk45.err"; then
+    read -r rate nfev _ <"$tmp/rk45.out"
+    anchor="RK45 $rate sim s per CPU s ($nfev RHS for 0.02 s)"
+elif [ $have_scipy = yes ]; then
+    anchor="RK45 failed: $(tail -1 "$tmp/rk45.err" 2>/dev/null)"
+fi
+echo "simulate: anchor scipy: $anchor"
+row "simulate, the four CL-100 records" "$sim" "$anchor" ">= 5 simulated s per s, one core"
+
 # section: the gear model's speed sweep (issue 8): 400 points of Omega 0.5-3, 300 transient
 # and 100 sampled mesh periods a point, on 1 and on 2 threads (two continuation chains,
-# each point continued from its neighbour's transient); target < 60 s on 2 cores, >= 85 %
-# parallel efficiency.
+# each point continued from its neighbour's transient). Efficiency T1 / (2 T2) in wall
+# time: it means something only on an otherwise idle machine.
 gear_sweep() {
-    OMP_WAIT_POLICY=passive "$GEARRIG" sweep configs/gmbp.ini --param speed --from 0.5 --to 3 \
-        --steps 400 --transient-periods 300 --sample-periods 100 --chains 2 \
-        --continue-from-transient --threads "$1" --csv "$tmp/gear-sweep-$1.csv" >/dev/null
+    timed "$tmp/gs$1.t" env OMP_WAIT_POLICY=passive "$GEARRIG" sweep configs/gmbp.ini \
+        --param speed --from 0.5 --to 3 --steps 400 --transient-periods 300 \
+        --sample-periods 100 --chains 2 --continue-from-transient --threads "$1" \
+        --csv "$tmp/gear-sweep-$1.csv" >/dev/null
 }
-t0=$(now_ns); gear_sweep 1; t1=$(now_ns); gear_sweep 2; t2=$(now_ns)
-ms1=$(( (t1 - t0) / 1000000 )); ms2=$(( (t2 - t1) / 1000000 ))
-echo "gear sweep: 400 points on 1 thread: $ms1 ms ($(( 400000 / (ms1 > 0 ? ms1 : 1) )) points/s)"
-echo "gear sweep: 400 points on 2 threads: $ms2 ms ($(( 400000 / (ms2 > 0 ? ms2 : 1) )) points/s; target < 60000 ms)"
-echo "gear sweep: parallel efficiency on 2 threads: $(( 100 * ms1 / (2 * (ms2 > 0 ? ms2 : 1)) )) %"
-cmp -s "$tmp/gear-sweep-1.csv" "$tmp/gear-sweep-2.csv" && echo "gear sweep: the 1- and 2-thread tables are byte-identical" ||
-    echo "gear sweep: the 1- and 2-thread tables DIFFER"
+gear_sweep 1
+gear_sweep 2
+read -r gw1 gu1 gs1 _ <"$tmp/gs1.t"
+read -r gw2 gu2 gs2 _ <"$tmp/gs2.t"
+same=differ
+cmp -s "$tmp/gear-sweep-1.csv" "$tmp/gear-sweep-2.csv" && same=byte-identical
+gsw=$(awk -v w1="$gw1" -v w2="$gw2" -v c1="$gu1 $gs1" -v c2="$gu2 $gs2" -v same="$same" 'BEGIN {
+    split(c1, A, " "); split(c2, B, " ")
+    printf "%.1f s on 2 threads, %.0f %% eff. (1 thread %.1f s; CPU %.1f / %.1f s), %s", w2,
+           100 * w1 / (2 * w2), w1, A[1] + A[2], B[1] + B[2], same }')
+echo "gear sweep: 400 points x (300 + 100) periods: $gsw"
+row "sweep, 400 points x (300 + 100)" "$gsw" "scipy: about 1200 s (not run here)" \
+    "< 20 s on 2 threads, >= 90 %, identical"
+
+# section: the sweep with its defaults (--lyapunov, 24 points; two chains by default),
+# --threads 1 against --threads 2.
+lyap_sweep() {
+    timed "$tmp/ls$1.t" env OMP_WAIT_POLICY=passive "$GEARRIG" sweep configs/gmbp.ini \
+        --param speed --from 0.5 --to 3 --steps 24 --lyapunov --threads "$1" \
+        --csv "$tmp/lyap-sweep-$1.csv" >/dev/null
+}
+lyap_sweep 1
+lyap_sweep 2
+read -r lw1 lu1 ls1 _ <"$tmp/ls1.t"
+read -r lw2 lu2 ls2 _ <"$tmp/ls2.t"
+same=differ
+cmp -s "$tmp/lyap-sweep-1.csv" "$tmp/lyap-sweep-2.csv" && same=byte-identical
+lsw=$(awk -v w1="$lw1" -v w2="$lw2" -v same="$same" 'BEGIN {
+    printf "%.2fx (%.1f s against %.1f s wall), %s", w1 / w2, w1, w2, same }')
+echo "default sweep (--lyapunov, 24 points): $lsw"
+row "sweep defaults, --lyapunov 24 points" "$lsw" "" ">= 1.8x on 2 threads"
+
+# section: the report (`make report` after the build: the four setups, the sweeps of Tables
+# 4-7, the claims), into a temporary folder.
+if timed "$tmp/rep.t" "$GEARRIG" report configs/cl100.ini -o "$tmp/report" >/dev/null 2>"$tmp/rep.err"; then
+    read -r rw ru rs _ <"$tmp/rep.t"
+    rep=$(awk -v w="$rw" -v u="$ru" -v s="$rs" 'BEGIN { printf "%.0f s wall, %.0f s CPU", w, u + s }')
+else
+    rep="failed: $(tail -1 "$tmp/rep.err")"
+fi
+echo "report: $rep"
+row "report (configs/cl100.ini)" "$rep" "the paper: hand-run MATLAB" "< 60 s wall on 2 cores"
+
+echo
+echo "issue 19, the speed table (measured here, now; load average $(cut -d' ' -f1 /proc/loadavg)):"
+printf '%-34s | %-44s | %-34s | %s\n' "task" "gearrig" "anchor" "goal"
+cat "$table"
