@@ -133,6 +133,12 @@ int gr_dyn_roots(double t_s, const double *y, double *g, void *params);
 /* Everything derived from (t, y). */
 void gr_dyn_evaluate(const gr_dyn_params *p, double t_s, const double *y, gr_dyn_out *out);
 
+/* The same without tooth friction: friction_force_n is 0 and the accelerations leave it
+ * out; delta, the mesh force, the bearing forces and pairs_loaded are gr_dyn_evaluate's to
+ * the bit. What a simulation keeps of every fine sample, at a third of the cost. */
+void gr_dyn_evaluate_forces(const gr_dyn_params *p, double t_s, const double *y,
+                            gr_dyn_out *out);
+
 /* The static equilibrium under F0 at t = 0 with the mean stiffness: a good start. */
 void gr_dyn_static_state(const gr_dyn_params *p, double *y);
 

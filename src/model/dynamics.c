@@ -100,8 +100,8 @@ mesh_stiffness(const gr_dyn_params *p, double s)
 /* Friction on the pinion along t [N] and the two moment sums sum f_j rho1_j, sum f_j rho2_j
  * [N*m], for the mesh force F at mesh phase s. */
 static void
-friction_forces(const gr_dyn_params *p, double s, double force_n, double *f_n, double *m1,
-                double *m2, int *loaded)
+friction_forces_of(const gr_dyn_params *p, double s, double force_n, bool friction, double *f_n,
+                   double *m1, double *m2, int *loaded)
 {
     *f_n = *m1 = *m2 = 0.0;
     double load = fabs(force_n);
@@ -115,7 +115,7 @@ friction_forces(const gr_dyn_params *p, double s, double force_n, double *f_n, d
         return;
     }
     *loaded = st.nloaded;
-    if (!p->friction_on)
+    if (!p->friction_on || !friction)
         return;
     for (int j = 0; j < st.npairs; j++) {
         if (!st.pair[j].loaded)
@@ -133,6 +133,13 @@ friction_forces(const gr_dyn_params *p, double s, double force_n, double *f_n, d
     }
 }
 
+static void
+friction_forces(const gr_dyn_params *p, double s, double force_n, double *f_n, double *m1,
+                double *m2, int *loaded)
+{
+    friction_forces_of(p, s, force_n, true, f_n, m1, m2, loaded);
+}
+
 /* The mesh force of Eq. (12) with the damping rule of the config. */
 static double
 mesh_force(const gr_dyn_params *p, double k, double delta, double delta_dot)
@@ -143,8 +150,8 @@ mesh_force(const gr_dyn_params *p, double k, double delta, double delta_dot)
     return elastic + damping;
 }
 
-void
-gr_dyn_evaluate(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o)
+static void
+evaluate(const gr_dyn_params *p, double t, const double *y, bool friction, gr_dyn_out *o)
 {
     double sa = sin(p->alpha_w_rad), ca = cos(p->alpha_w_rad);
     double edot, e = gr_dyn_error(p, t, &edot);
@@ -160,7 +167,7 @@ gr_dyn_evaluate(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o
      * whatever force the paper's always-on damping term still gives. */
     bool contact = p->b_mesh_m == 0.0 || fabs(o->delta_m) > p->b_mesh_m;
     double f, m1, m2;
-    friction_forces(p, s, contact ? F : 0.0, &f, &m1, &m2, &o->pairs_loaded);
+    friction_forces_of(p, s, contact ? F : 0.0, friction, &f, &m1, &m2, &o->pairs_loaded);
     o->friction_force_n = f;
 
     const double cb[4] = {p->c_bearing_p_N_s_m, p->c_bearing_p_N_s_m, p->c_bearing_g_N_s_m,
@@ -175,6 +182,18 @@ gr_dyn_evaluate(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o
     o->accel_m_s2[3] = (-o->bearing_force_n[3] - F * ca - f * sa) / p->m_g_kg;
     o->accel_m_s2[4] = (p->f0_n - F) / p->m_e_kg + p->rb_p_m / p->i_p_kg_m2 * m1
                        + p->rb_g_m / p->i_g_kg_m2 * m2;
+}
+
+void
+gr_dyn_evaluate(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o)
+{
+    evaluate(p, t, y, true, o);
+}
+
+void
+gr_dyn_evaluate_forces(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o)
+{
+    evaluate(p, t, y, false, o);
 }
 
 int

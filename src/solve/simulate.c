@@ -248,7 +248,7 @@ observe(run *r, gr_sim_result *out, size_t i, double t, const double *y, double 
         double *sum_d)
 {
     gr_dyn_out o;
-    gr_dyn_evaluate(r->p, t, y, &o);
+    gr_dyn_evaluate_forces(r->p, t, y, &o); /* no friction: the record keeps none of it */
     out->dte_m[i] = o.delta_m;
     out->mesh_force_n[i] = o.mesh_force_n;
     for (int c = 0; c < GR_NCH; c++)
