@@ -73,10 +73,24 @@ gr_mu_xu_authors(double p_h_gpa, double sr, double eta_mpa_s, double v_e_m_s, do
                  double s_um)
 {
     const double *b = gr_xu_coefficients;
-    double x = fabs(sr) * p_h_gpa * log10(eta_mpa_s);
-    double f = b[0] + b[3] * x + b[4] * exp(-x) + b[8] * exp(s_um);
-    return exp(f) * pow(p_h_gpa, b[1]) * pow(fabs(sr), b[2]) * pow(v_e_m_s, b[5])
-           * pow(eta_mpa_s, b[6]) * pow(r_m, b[7]);
+    /* The factors of the viscosity and the roughness, kept from the last call while those
+     * stay the same (the dynamics calls this for every loaded pair at every right-hand
+     * side, with one lubricant and one surface): the same values, so the same result to
+     * the bit, for a third fewer transcendental calls. One cache per thread. */
+    static _Thread_local double eta_c = NAN, log10_eta_c, pow_eta_c, s_c = NAN, exp_s_c;
+    if (!(eta_mpa_s == eta_c)) {
+        eta_c = eta_mpa_s;
+        log10_eta_c = log10(eta_mpa_s);
+        pow_eta_c = pow(eta_mpa_s, b[6]);
+    }
+    if (!(s_um == s_c)) {
+        s_c = s_um;
+        exp_s_c = exp(s_um);
+    }
+    double x = fabs(sr) * p_h_gpa * log10_eta_c;
+    double f = b[0] + b[3] * x + b[4] * exp(-x) + b[8] * exp_s_c;
+    return exp(f) * pow(p_h_gpa, b[1]) * pow(fabs(sr), b[2]) * pow(v_e_m_s, b[5]) * pow_eta_c
+           * pow(r_m, b[7]);
 }
 
 /* ---- SI boundary ---- */
