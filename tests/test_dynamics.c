@@ -286,6 +286,30 @@ test_dimensionless_rhs_follows_a_changed_parameter(void **state)
     }
 }
 
+/* What a record keeps of each fine sample, without the friction it does not keep: the
+ * same DTE, mesh force, bearing forces and loaded pairs as the full evaluation, to the bit
+ * (friction does not enter them), and no friction force. */
+static void
+test_forces_without_friction_are_the_full_evaluation_s(void **state)
+{
+    fixture *f = *state;
+    double y[GR_DYN_NSTATE];
+    gr_dyn_static_state(&f->p, y);
+    y[GR_VQ] = 0.02;
+    for (int k = 0; k < 7; k++) {
+        double t = 3.1e-4 * k; /* across the mesh period, single and double contact */
+        gr_dyn_out a, b;
+        gr_dyn_evaluate(&f->p, t, y, &a);
+        gr_dyn_evaluate_forces(&f->p, t, y, &b);
+        assert_true(a.delta_m == b.delta_m && a.mesh_force_n == b.mesh_force_n);
+        for (int i = 0; i < 4; i++)
+            assert_true(a.bearing_force_n[i] == b.bearing_force_n[i]);
+        assert_int_equal(a.pairs_loaded, b.pairs_loaded);
+        assert_true(a.friction_force_n != 0.0); /* the GMBP's friction is on */
+        assert_true(b.friction_force_n == 0.0);
+    }
+}
+
 static void
 test_halving_the_tolerance_changes_the_answer_by_less_than_it(void **state)
 {
@@ -408,6 +432,7 @@ main(void)
         T(test_undamped_motion_keeps_its_energy),
         T(test_dimensionless_form_gives_the_same_physical_answer),
         T(test_dimensionless_rhs_follows_a_changed_parameter),
+        T(test_forces_without_friction_are_the_full_evaluation_s),
         T(test_halving_the_tolerance_changes_the_answer_by_less_than_it),
         T(test_light_load_and_large_error_separate_the_teeth),
         T(test_smoothed_dead_zone_stays_within_half_its_width),
