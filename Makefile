@@ -11,6 +11,7 @@
 #                   against test for the four CL-100 setups, with the paper's claims)
 #   make claims     the report, then the claims' verdicts; non-zero when one changes
 #   make bench      the timing figures each issue names
+#   make mpi-check  the MPI build's sweep under mpirun -np 2 against the OpenMP table
 #   make fuzz       the libFuzzer targets of tests/fuzz/ (clang), FUZZ_SECONDS each (default 60)
 #   make rigdata    the CL-100 stand-in recordings in rigdata/ (simulation + measurement chain)
 #   make install    PREFIX (default /usr/local), DESTDIR put before every path: bin/gearrig,
@@ -117,7 +118,7 @@ $(DEPS_INSTALL_OK): $(DEPS_LIST) mk/check-deps.sh
 	@touch $@
 
 deps:
-	@GR_DEPS_ROLES='build test install format fuzz bench' sh mk/check-deps.sh --install $(CC)
+	@GR_DEPS_ROLES='build test install format fuzz bench mpi' sh mk/check-deps.sh --install $(CC)
 
 $(BUILD)/%.o: %.c | $(DEPS_OK)
 	@mkdir -p $(@D)
@@ -173,6 +174,12 @@ claims: report
 # The CL-100 stand-ins in rigdata/ (docs/rigdata.md); measured recordings there are kept.
 rigdata: all
 	@sh mk/rigdata.sh
+
+# The MPI path: the MPI build's sweep under `mpirun -np 2` against the OpenMP table.
+mpi-check: all
+	@GR_DEPS_ROLES='build mpi' sh mk/check-deps.sh --install mpicc
+	@$(MAKE) --no-print-directory MPI=1
+	@sh mk/mpi-check.sh
 
 bench: all
 	@GR_DEPS_ROLES='build bench' sh mk/check-deps.sh --install $(CC)
