@@ -57,15 +57,30 @@ gr_disc_mass_inertia(double density_kg_m3, double r_o_m, double r_i_m, double wi
     *inertia_kg_m2 = 0.5 * m * (r_o_m * r_o_m + r_i_m * r_i_m);
 }
 
+/* One term of Eq. (9), a cos(w t + phi), and its rate. A zero amplitude costs nothing (the
+ * usual case for the eccentricities): its terms are exact zeros, which add nothing to the
+ * sums, so skipping the sine and cosine leaves the result the same to the bit. */
+static void
+error_term(double a_m, double w_rad_s, double phase_rad, double t, double *e, double *rate)
+{
+    if (a_m == 0.0)
+        return;
+    double arg = w_rad_s * t + phase_rad;
+    *e += a_m * cos(arg);
+    if (rate)
+        *rate -= a_m * w_rad_s * sin(arg);
+}
+
 double
 gr_dyn_error(const gr_dyn_params *p, double t, double *rate)
 {
-    double am = p->w_mesh_rad_s * t, ap = p->w_p_rad_s * t + p->phi_p_rad,
-           ag = p->w_g_rad_s * t + p->phi_g_rad;
+    double e = 0.0, r = 0.0;
+    error_term(p->e_mesh_m, p->w_mesh_rad_s, 0.0, t, &e, rate ? &r : NULL);
+    error_term(p->e_p_m, p->w_p_rad_s, p->phi_p_rad, t, &e, rate ? &r : NULL);
+    error_term(p->e_g_m, p->w_g_rad_s, p->phi_g_rad, t, &e, rate ? &r : NULL);
     if (rate)
-        *rate = -p->e_mesh_m * p->w_mesh_rad_s * sin(am) - p->e_p_m * p->w_p_rad_s * sin(ap)
-                - p->e_g_m * p->w_g_rad_s * sin(ag);
-    return p->e_mesh_m * cos(am) + p->e_p_m * cos(ap) + p->e_g_m * cos(ag);
+        *rate = r;
+    return e;
 }
 
 double
@@ -85,8 +100,8 @@ mesh_stiffness(const gr_dyn_params *p, double s)
 /* Friction on the pinion along t [N] and the two moment sums sum f_j rho1_j, sum f_j rho2_j
  * [N*m], for the mesh force F at mesh phase s. */
 static void
-friction_forces(const gr_dyn_params *p, double s, double force_n, double *f_n, double *m1,
-                double *m2, int *loaded)
+friction_forces_of(const gr_dyn_params *p, double s, double force_n, bool friction, double *f_n,
+                   double *m1, double *m2, int *loaded)
 {
     *f_n = *m1 = *m2 = 0.0;
     double load = fabs(force_n);
@@ -100,7 +115,7 @@ friction_forces(const gr_dyn_params *p, double s, double force_n, double *f_n, d
         return;
     }
     *loaded = st.nloaded;
-    if (!p->friction_on)
+    if (!p->friction_on || !friction)
         return;
     for (int j = 0; j < st.npairs; j++) {
         if (!st.pair[j].loaded)
@@ -118,6 +133,13 @@ friction_forces(const gr_dyn_params *p, double s, double force_n, double *f_n, d
     }
 }
 
+static void
+friction_forces(const gr_dyn_params *p, double s, double force_n, double *f_n, double *m1,
+                double *m2, int *loaded)
+{
+    friction_forces_of(p, s, force_n, true, f_n, m1, m2, loaded);
+}
+
 /* The mesh force of Eq. (12) with the damping rule of the config. */
 static double
 mesh_force(const gr_dyn_params *p, double k, double delta, double delta_dot)
@@ -128,8 +150,8 @@ mesh_force(const gr_dyn_params *p, double k, double delta, double delta_dot)
     return elastic + damping;
 }
 
-void
-gr_dyn_evaluate(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o)
+static void
+evaluate(const gr_dyn_params *p, double t, const double *y, bool friction, gr_dyn_out *o)
 {
     double sa = sin(p->alpha_w_rad), ca = cos(p->alpha_w_rad);
     double edot, e = gr_dyn_error(p, t, &edot);
@@ -145,7 +167,7 @@ gr_dyn_evaluate(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o
      * whatever force the paper's always-on damping term still gives. */
     bool contact = p->b_mesh_m == 0.0 || fabs(o->delta_m) > p->b_mesh_m;
     double f, m1, m2;
-    friction_forces(p, s, contact ? F : 0.0, &f, &m1, &m2, &o->pairs_loaded);
+    friction_forces_of(p, s, contact ? F : 0.0, friction, &f, &m1, &m2, &o->pairs_loaded);
     o->friction_force_n = f;
 
     const double cb[4] = {p->c_bearing_p_N_s_m, p->c_bearing_p_N_s_m, p->c_bearing_g_N_s_m,
@@ -160,6 +182,18 @@ gr_dyn_evaluate(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o
     o->accel_m_s2[3] = (-o->bearing_force_n[3] - F * ca - f * sa) / p->m_g_kg;
     o->accel_m_s2[4] = (p->f0_n - F) / p->m_e_kg + p->rb_p_m / p->i_p_kg_m2 * m1
                        + p->rb_g_m / p->i_g_kg_m2 * m2;
+}
+
+void
+gr_dyn_evaluate(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o)
+{
+    evaluate(p, t, y, true, o);
+}
+
+void
+gr_dyn_evaluate_forces(const gr_dyn_params *p, double t, const double *y, gr_dyn_out *o)
+{
+    evaluate(p, t, y, false, o);
 }
 
 int
@@ -205,27 +239,66 @@ gr_dyn_from_nd(const gr_dyn_params *p, const double *ybar, double *y)
     }
 }
 
+/* The dimensionless coefficients of gr_dyn_rhs_nd, computed from the parameters they
+ * depend on and kept for the next call while those stay the same (6 square roots, 2
+ * trigonometric calls and a dozen divisions that were repeated at every right-hand side
+ * of a sweep). The key is the parameters themselves, compared exactly, so a caller that changes
+ * one (a sweep setting Omega, the damping, a clearance) gets new coefficients, and the
+ * formulas are the same ones, so the results are too, to the bit. One cache per thread. */
+typedef struct {
+    double key[17];
+    bool valid;
+    double k_mean, wn, sa, ca, r_p, r_g, wb_p, wb_g, zb_p, zb_g, zeta_m, bb, b, F0, mep, meg;
+} nd_coefs;
+
+static _Thread_local nd_coefs nd_cache;
+
+static void
+nd_coefs_of(const gr_dyn_params *p)
+{
+    const double key[17] = {p->k_const_N_per_m, p->k_mean_N_per_m, p->m_e_kg, p->alpha_w_rad,
+                            p->m_p_kg, p->m_g_kg, p->k_bearing_N_per_m, p->c_bearing_p_N_s_m,
+                            p->c_bearing_g_N_s_m, p->c_mesh_N_s_m, p->b_bearing_m, p->b_mesh_m,
+                            p->f0_n, p->i_p_kg_m2, p->rb_p_m, p->i_g_kg_m2, p->rb_g_m};
+    nd_coefs *C = &nd_cache;
+    if (C->valid && memcmp(C->key, key, sizeof key) == 0)
+        return;
+    memcpy(C->key, key, sizeof key);
+    const double bc = GR_DYN_BC_M;
+    double k_mean = p->k_const_N_per_m > 0.0 ? p->k_const_N_per_m : p->k_mean_N_per_m;
+    double wn = sqrt(k_mean / p->m_e_kg);
+    C->k_mean = k_mean;
+    C->wn = wn;
+    C->sa = sin(p->alpha_w_rad);
+    C->ca = cos(p->alpha_w_rad);
+    C->r_p = p->m_p_kg / p->m_e_kg;
+    C->r_g = p->m_g_kg / p->m_e_kg;
+    C->wb_p = sqrt(p->k_bearing_N_per_m / p->m_p_kg) / wn; /* W_p */
+    C->wb_g = sqrt(p->k_bearing_N_per_m / p->m_g_kg) / wn;
+    C->zb_p = p->c_bearing_p_N_s_m / (2.0 * sqrt(p->k_bearing_N_per_m * p->m_p_kg));
+    C->zb_g = p->c_bearing_g_N_s_m / (2.0 * sqrt(p->k_bearing_N_per_m * p->m_g_kg));
+    C->zeta_m = p->c_mesh_N_s_m / (2.0 * sqrt(k_mean * p->m_e_kg));
+    C->bb = p->b_bearing_m / bc;
+    C->b = p->b_mesh_m / bc;
+    C->F0 = p->f0_n / (k_mean * bc);
+    C->mep = p->i_p_kg_m2 / (p->rb_p_m * p->rb_p_m);
+    C->meg = p->i_g_kg_m2 / (p->rb_g_m * p->rb_g_m);
+    C->valid = true;
+}
+
 int
 gr_dyn_rhs_nd(double tau, const double *yb, double *ybd, void *params)
 {
     const gr_dyn_params *p = params;
     const double bc = GR_DYN_BC_M;
-    double k_mean = p->k_const_N_per_m > 0.0 ? p->k_const_N_per_m : p->k_mean_N_per_m;
-    double wn = sqrt(k_mean / p->m_e_kg);
+    nd_coefs_of(p);
+    const nd_coefs *C = &nd_cache;
+    double k_mean = C->k_mean, wn = C->wn;
     double t = tau / wn; /* physical time, for the mesh phase and Eq. (9) */
-    double sa = sin(p->alpha_w_rad), ca = cos(p->alpha_w_rad);
-
-    /* Dimensionless coefficients. */
-    double r_p = p->m_p_kg / p->m_e_kg, r_g = p->m_g_kg / p->m_e_kg;
-    double wb_p = sqrt(p->k_bearing_N_per_m / p->m_p_kg) / wn;  /* W_p */
-    double wb_g = sqrt(p->k_bearing_N_per_m / p->m_g_kg) / wn;
-    double zb_p = p->c_bearing_p_N_s_m / (2.0 * sqrt(p->k_bearing_N_per_m * p->m_p_kg));
-    double zb_g = p->c_bearing_g_N_s_m / (2.0 * sqrt(p->k_bearing_N_per_m * p->m_g_kg));
-    double zeta_m = p->c_mesh_N_s_m / (2.0 * sqrt(k_mean * p->m_e_kg));
-    double bb = p->b_bearing_m / bc, b = p->b_mesh_m / bc;
-    double F0 = p->f0_n / (k_mean * bc);
-    double mep = p->i_p_kg_m2 / (p->rb_p_m * p->rb_p_m),
-           meg = p->i_g_kg_m2 / (p->rb_g_m * p->rb_g_m);
+    double sa = C->sa, ca = C->ca;
+    double r_p = C->r_p, r_g = C->r_g, wb_p = C->wb_p, wb_g = C->wb_g, zb_p = C->zb_p,
+           zb_g = C->zb_g, zeta_m = C->zeta_m, bb = C->bb, b = C->b, F0 = C->F0, mep = C->mep,
+           meg = C->meg;
 
     double edot_dim, ebar = gr_dyn_error(p, t, &edot_dim) / bc;
     double ebar_dot = edot_dim / (bc * wn);
