@@ -22,10 +22,18 @@ $make --no-print-directory all tests >"$logs/build.log" 2>&1 || {
     exit 1
 }
 
+# Stopping the script stops everything it started, tests included: killing a make leaves its
+# children running (found by doing so), so each tree is walked with pgrep -P.
 load=""
+checks=""
+kill_tree() {
+    for c in $(pgrep -P "$1" 2>/dev/null); do kill_tree "$c"; done
+    kill "$1" 2>/dev/null
+}
 stop_load() {
-    for p in $load; do kill "$p" 2>/dev/null; done
+    for p in $load $checks; do kill_tree "$p"; done
     load=""
+    checks=""
 }
 trap 'stop_load' EXIT
 trap 'stop_load; exit 130' INT
@@ -52,10 +60,12 @@ while [ "$r" -le "$runs" ]; do
     pa=$!
     $make --no-print-directory check >"$lb" 2>&1 &
     pb=$!
+    checks="$pa $pb"
     wait "$pa"
     ra=$?
     wait "$pb"
     rb=$?
+    checks=""
     verdict=ok
     if [ "$ra" -ne 0 ] || [ "$rb" -ne 0 ]; then
         verdict=FAILED
