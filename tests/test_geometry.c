@@ -321,7 +321,9 @@ test_gmbp_of_table_1(void **state)
     assert_int_equal(g->pinion.tip_source, GR_TIP_CONSTANT_CLEARANCE);
     for (int k = 0; k < 4; k++)
         assert_int_equal(g->checks[k].holds, 1);
-    assert_int_equal(g->checks[4].holds, -1); /* strength is not evaluated */
+    /* Strength is rated at load (ISO 6336, tests/test_rating.c); the verdict is a finding of
+     * docs/design.md, not an expectation here. */
+    assert_int_not_equal(g->checks[4].holds, -1);
     /* The two roots lie on either side of their base circles (issue 3 depends on it). */
     assert_false(g->pinion.root_below_base);
     assert_true(g->wheel.root_below_base);

@@ -14,6 +14,7 @@
 
 #include "gearrig/config.h"
 #include "gearrig/geometry.h"
+#include "gearrig/rating.h"
 
 #include <stddef.h>
 
@@ -104,6 +105,13 @@ typedef struct {
     double friction_bk_min_sliding_m_s; /* [friction] benedict_kelly_min_sliding_m_s [m/s] */
     gr_dynamics_settings dynamics;      /* [dynamics], defaults where keys are absent */
     gr_solver_settings solver;          /* [solver], defaults where keys are absent */
+    char material_grade[32];            /* [material] grade (ISO 6336-5), "case-hardened-MQ"
+                                           when absent (assumption) */
+    gr_rating_input rating_in;          /* [rating] and [material], defaults stated in the
+                                           schema (rating.h) */
+    gr_rating rating;                   /* condition e), when rating_ok */
+    int rating_ok;                      /* 1: rated; 0: rating_error says why not */
+    char rating_error[240];
 } gr_gearset;
 
 extern const gr_key_spec gr_gearset_schema[];

@@ -272,6 +272,181 @@ static const pair_field pair_fields[] = {
     NUM("backlash, normal [um]", "backlash_normal_um", "%.2f", p_jn),
 };
 
+/* ---- condition e): the rating's factors (rating.h), text and JSON from one table ---- */
+
+#define RATING_GEAR(fn, expr)                                                                   \
+    static double fn(const gr_gear_rating *r)                                                   \
+    {                                                                                           \
+        return (expr);                                                                          \
+    }
+RATING_GEAR(rg_sfn, gr_m_to_mm(r->s_fn_m))
+RATING_GEAR(rg_rhof, gr_m_to_mm(r->rho_f_m))
+RATING_GEAR(rg_den, gr_m_to_mm(r->d_en_m))
+RATING_GEAR(rg_afen, gr_rad_to_deg(r->alpha_fen_rad))
+RATING_GEAR(rg_hfe, gr_m_to_mm(r->h_fe_m))
+RATING_GEAR(rg_yf, r->y_f)
+RATING_GEAR(rg_ys, r->y_s)
+RATING_GEAR(rg_kfb, r->k_fbeta)
+RATING_GEAR(rg_sf0, r->sigma_f0_pa * 1e-6)
+RATING_GEAR(rg_sf, r->sigma_f_pa * 1e-6)
+RATING_GEAR(rg_sfg, r->sigma_fg_pa * 1e-6)
+RATING_GEAR(rg_saf, r->s_f)
+RATING_GEAR(rg_zbd, r->z_bd)
+RATING_GEAR(rg_sh, r->sigma_h_pa * 1e-6)
+RATING_GEAR(rg_sah, r->s_h)
+
+static const struct {
+    const char *label, *key, *fmt;
+    double (*get)(const gr_gear_rating *);
+} rating_gear_fields[] = {
+    {"root chord s_Fn [mm]", "root_chord_s_Fn_mm", "%*.4f", rg_sfn},
+    {"root fillet radius rho_F [mm]", "root_fillet_radius_mm", "%*.4f", rg_rhof},
+    {"outer single contact d_en [mm]", "single_contact_outer_diameter_mm", "%*.4f", rg_den},
+    {"load angle alpha_Fen [deg]", "load_angle_alpha_Fen_deg", "%*.4f", rg_afen},
+    {"bending arm h_Fe [mm]", "bending_arm_h_Fe_mm", "%*.4f", rg_hfe},
+    {"form factor Y_F", "form_factor_Y_F", "%*.4f", rg_yf},
+    {"stress correction Y_S", "stress_correction_Y_S", "%*.4f", rg_ys},
+    {"K_Fbeta", "K_Fbeta", "%*.4f", rg_kfb},
+    {"sigma_F0 [MPa]", "root_stress_nominal_MPa", "%*.1f", rg_sf0},
+    {"sigma_F [MPa]", "root_stress_MPa", "%*.1f", rg_sf},
+    {"sigma_FG = 2 sigma_Flim [MPa]", "root_stress_limit_MPa", "%*.1f", rg_sfg},
+    {"bending safety S_F", "safety_bending_S_F", "%*.3f", rg_saf},
+    {"Z_B (pinion), Z_D (wheel)", "single_contact_factor_Z_BD", "%*.4f", rg_zbd},
+    {"sigma_H at B, D [MPa]", "contact_stress_MPa", "%*.1f", rg_sh},
+    {"pitting safety S_H", "safety_contact_S_H", "%*.3f", rg_sah},
+};
+
+static const struct {
+    const char *label, *key, *fmt;
+    double scale;
+    size_t offset;
+} rating_pair_fields[] = {
+    {"rating torque [N*m]", "rating_torque_Nm", "%.2f", 1, offsetof(gr_rating_input, torque_n_m)},
+    {"rating speed [rpm]", "rating_speed_rpm", "%.1f", 1, offsetof(gr_rating_input, speed_rpm)},
+    {"K_A", "K_A", "%.3f", 1, offsetof(gr_rating_input, k_a)},
+    {"K_v", "K_v", "%.3f", 1, offsetof(gr_rating_input, k_v)},
+    {"K_Hbeta", "K_Hbeta", "%.3f", 1, offsetof(gr_rating_input, k_hbeta)},
+    {"K_Halpha = K_Falpha", "K_Halpha", "%.3f", 1, offsetof(gr_rating_input, k_halpha)},
+    {"sigma_Hlim [MPa]", "sigma_Hlim_MPa", "%.0f", 1e-6, offsetof(gr_rating_input, sigma_hlim_pa)},
+    {"sigma_Flim [MPa]", "sigma_Flim_MPa", "%.0f", 1e-6, offsetof(gr_rating_input, sigma_flim_pa)},
+    {"S_Fmin", "S_Fmin", "%.2f", 1, offsetof(gr_rating_input, s_fmin)},
+    {"S_Hmin", "S_Hmin", "%.2f", 1, offsetof(gr_rating_input, s_hmin)},
+};
+
+static const struct {
+    const char *label, *key, *fmt;
+    double scale;
+    size_t offset;
+} rating_result_fields[] = {
+    {"tangential force F_t [N]", "tangential_force_N", "%.1f", 1, offsetof(gr_rating, ft_n)},
+    {"pitch line velocity [m/s]", "pitch_line_velocity_m_s", "%.3f", 1, offsetof(gr_rating, v_m_s)},
+    {"zone factor Z_H", "zone_factor_Z_H", "%.4f", 1, offsetof(gr_rating, z_h)},
+    {"elasticity Z_E [sqrt(MPa)]", "elasticity_factor_Z_E_sqrt_MPa", "%.2f", 1e-3,
+     offsetof(gr_rating, z_e)},
+    {"contact ratio factor Z_eps", "contact_ratio_factor_Z_eps", "%.4f", 1,
+     offsetof(gr_rating, z_eps)},
+    {"Y_eps (tip-load variant)", "contact_ratio_factor_Y_eps", "%.4f", 1,
+     offsetof(gr_rating, y_eps)},
+    {"M1 (B over P)", "M1", "%.4f", 1, offsetof(gr_rating, m1)},
+    {"M2 (D over P)", "M2", "%.4f", 1, offsetof(gr_rating, m2)},
+    {"sigma_H0 at P [MPa]", "contact_stress_nominal_MPa", "%.1f", 1e-6,
+     offsetof(gr_rating, sigma_h0_pa)},
+};
+
+static double
+field_at(const void *base, size_t offset, double scale)
+{
+    double v;
+    memcpy(&v, (const char *)base + offset, sizeof v);
+    return v * scale;
+}
+
+static void
+print_rating(const table *t)
+{
+    char cells[MAX_CONFIGS][48];
+    const char *ptr[MAX_CONFIGS];
+    printf("\ncondition e), load capacity by ISO 6336 method B (docs/design.md)\n");
+    for (size_t i = 0; i < t->n; i++)
+        ptr[i] = cells[i];
+    for (size_t i = 0; i < t->n; i++)
+        snprintf(cells[i], sizeof cells[i], "%s", t->sets[i].material_grade);
+    pair_text_row("material grade (ISO 6336-5)", ptr, t->n);
+    for (size_t f = 0; f < sizeof rating_pair_fields / sizeof rating_pair_fields[0]; f++) {
+        for (size_t i = 0; i < t->n; i++)
+            snprintf(cells[i], sizeof cells[i], rating_pair_fields[f].fmt,
+                     field_at(&t->sets[i].rating_in, rating_pair_fields[f].offset,
+                              rating_pair_fields[f].scale));
+        pair_text_row(rating_pair_fields[f].label, ptr, t->n);
+    }
+    for (size_t f = 0; f < sizeof rating_result_fields / sizeof rating_result_fields[0]; f++) {
+        for (size_t i = 0; i < t->n; i++) {
+            if (t->sets[i].rating_ok)
+                snprintf(cells[i], sizeof cells[i], rating_result_fields[f].fmt,
+                         field_at(&t->sets[i].rating, rating_result_fields[f].offset,
+                                  rating_result_fields[f].scale));
+            else
+                snprintf(cells[i], sizeof cells[i], "-");
+        }
+        pair_text_row(rating_result_fields[f].label, ptr, t->n);
+    }
+    for (size_t f = 0; f < sizeof rating_gear_fields / sizeof rating_gear_fields[0]; f++) {
+        printf("%-*s", LABEL_W, rating_gear_fields[f].label);
+        for (size_t i = 0; i < t->n; i++)
+            for (int k = 0; k < 2; k++) {
+                if (t->sets[i].rating_ok)
+                    printf(rating_gear_fields[f].fmt, COL_W,
+                           rating_gear_fields[f].get(&t->sets[i].rating.gear[k]));
+                else
+                    printf("%*s", COL_W, "-");
+            }
+        printf("\n");
+    }
+    for (size_t i = 0; i < t->n; i++)
+        snprintf(cells[i], sizeof cells[i], "%s", !t->sets[i].rating_ok ? "not rated"
+                 : t->sets[i].rating.pitch_in_path ? "on the path" : "off the path");
+    pair_text_row("pitch point P (Z_B, Z_D clamp)", ptr, t->n);
+    for (size_t i = 0; i < t->n; i++)
+        snprintf(cells[i], sizeof cells[i], "not evaluated");
+    pair_text_row("scuffing (ISO/TS 6336-20)", ptr, t->n);
+    for (size_t i = 0; i < t->n; i++)
+        if (!t->sets[i].rating_ok)
+            printf("%s: not rated: %s\n", t->sets[i].name, t->sets[i].rating_error);
+}
+
+static void
+rating_json(gr_json *o, const gr_gearset *s)
+{
+    gr_json_add_string(o, "method", "ISO 6336 method B (6336-2, 6336-3:2006), spur");
+    gr_json_add_string(o, "material_grade", s->material_grade);
+    for (size_t f = 0; f < sizeof rating_pair_fields / sizeof rating_pair_fields[0]; f++)
+        gr_json_add_number(o, rating_pair_fields[f].key,
+                           field_at(&s->rating_in, rating_pair_fields[f].offset,
+                                    rating_pair_fields[f].scale));
+    gr_json_add_bool(o, "rated", s->rating_ok);
+    gr_json_add_bool(o, "scuffing_evaluated", false);
+    gr_json_add_string(o, "scuffing_note", "ISO/TS 6336-20 needs the oil's scuffing load stage, "
+                       "its viscosity at 40 degC and a bulk temperature; the config has none");
+    if (!s->rating_ok) {
+        gr_json_add_string(o, "not_rated_reason", s->rating_error);
+        return;
+    }
+    for (size_t f = 0; f < sizeof rating_result_fields / sizeof rating_result_fields[0]; f++)
+        gr_json_add_number(o, rating_result_fields[f].key,
+                           field_at(&s->rating, rating_result_fields[f].offset,
+                                    rating_result_fields[f].scale));
+    gr_json_add_bool(o, "pitch_point_on_path", s->rating.pitch_in_path);
+    gr_json_add_bool(o, "bending_holds", s->rating.bending_holds);
+    gr_json_add_bool(o, "pitting_holds", s->rating.pitting_holds);
+    static const char *const gear[2] = {"pinion", "wheel"};
+    for (int k = 0; k < 2; k++) {
+        gr_json *g = gr_json_add_object(o, gear[k]);
+        for (size_t f = 0; f < sizeof rating_gear_fields / sizeof rating_gear_fields[0]; f++)
+            gr_json_add_number(g, rating_gear_fields[f].key,
+                               rating_gear_fields[f].get(&s->rating.gear[k]));
+    }
+}
+
 static void
 print_table(const table *t)
 {
@@ -316,6 +491,7 @@ print_table(const table *t)
             cells[i] = verdict(t->sets[i].geom.checks[k].holds);
         pair_text_row(label, cells, t->n);
     }
+    print_rating(t);
     printf("\ncontact zones, position of one pair from P [mm]: pairs in contact\n");
     for (size_t i = 0; i < t->n; i++) {
         const gr_pair_geom *p = &t->sets[i].geom;
@@ -379,6 +555,7 @@ pair_json(gr_json *o, const gr_gearset *s, const char *path)
     }
     gear_json(gr_json_add_object(o, "pinion"), &s->spec.pinion, &p->pinion);
     gear_json(gr_json_add_object(o, "wheel"), &s->spec.wheel, &p->wheel);
+    rating_json(gr_json_add_object(o, "load_capacity"), s);
     gr_json *checks = gr_json_add_array(o, "gmbp_conditions");
     for (int k = 0; k < 5; k++) {
         const gr_gmbp_check *c = &p->checks[k];

@@ -16,6 +16,12 @@
 #include <stdio.h>
 #include <string.h>
 
+/* ISO 6336-5 grades: sigma_Hlim and sigma_Flim [MPa] of case-hardened wrought steel (Eh),
+ * as read from ISO 6336-5's figures for the three qualities; docs/design.md says how far they
+ * are checked. Every value can be overridden by [material] sigma_Hlim_MPa, sigma_Flim_MPa. */
+#define GRADE_CHOICES "case-hardened-ML|case-hardened-MQ|case-hardened-ME"
+static const double grade_sigma_mpa[3][2] = {{1300, 312}, {1500, 425}, {1650, 525}};
+
 #define REQ GR_KEY_REQUIRED
 #define OPEN_LO GR_KEY_MIN_OPEN
 
@@ -59,6 +65,36 @@ const gr_key_spec gr_gearset_schema[] = {
     {"material", "poisson_ratio", GR_KEY_REAL, REQ | GR_KEY_MAX_OPEN, 0, 0.5, NULL,
      "Poisson's ratio nu [-]"},
     {"material", "density_kg_m3", GR_KEY_REAL, REQ, 500, 25000, NULL, "density rho [kg/m^3]"},
+    {"material", "grade", GR_KEY_CHOICE, 0, 0, 0, GRADE_CHOICES,
+     "ISO 6336-5 material and quality of both gears, for sigma_Hlim and sigma_Flim; "
+     "case-hardened-MQ when absent (assumption: the paper says only steel; see docs/design.md)"},
+    {"material", "sigma_Hlim_MPa", GR_KEY_REAL, OPEN_LO, 0, 5000, NULL,
+     "allowable contact stress number sigma_Hlim [MPa]; overrides the grade's"},
+    {"material", "sigma_Flim_MPa", GR_KEY_REAL, OPEN_LO, 0, 2000, NULL,
+     "nominal bending stress number sigma_Flim [MPa] (sigma_FE = 2 sigma_Flim); overrides the "
+     "grade's"},
+    {"rating", "torque_Nm", GR_KEY_REAL, OPEN_LO, 0, 1e6, NULL,
+     "pinion torque of the load capacity rating, condition e) [N*m]; [operating] power_kW "
+     "over speed_rpm when absent"},
+    {"rating", "speed_rpm", GR_KEY_REAL, OPEN_LO, 0, 1e6, NULL,
+     "pinion speed of the rating [rpm]; [operating] speed_rpm when absent"},
+    {"rating", "application_factor", GR_KEY_REAL, 0, 1, 10, NULL,
+     "K_A [-]; 1.0 when absent (assumption: electric motor and rig load, uniform)"},
+    {"rating", "dynamic_factor", GR_KEY_REAL, 0, 1, 10, NULL,
+     "K_v [-]; 1.1 when absent (assumption: not derived, ISO 6336-1 needs tolerances)"},
+    {"rating", "face_load_factor", GR_KEY_REAL, 0, 1, 10, NULL,
+     "K_Hbeta [-] (K_Fbeta = K_Hbeta^N_F of ISO 6336-1); 1.15 when absent (assumption)"},
+    {"rating", "transverse_load_factor", GR_KEY_REAL, 0, 1, 10, NULL,
+     "K_Halpha = K_Falpha [-]; 1.0 when absent (assumption: fine-grade spur gears)"},
+    {"rating", "pinion_rack_tip_radius_coef", GR_KEY_REAL, 0, 0, 1, NULL,
+     "tip radius of the pinion's generating rack rho_fP / m [-]; 0.25 when absent "
+     "(assumption: Table 1 gives none); at most c* / (1 - sin alpha)"},
+    {"rating", "wheel_rack_tip_radius_coef", GR_KEY_REAL, 0, 0, 1, NULL,
+     "tip radius of the wheel's generating rack rho_fP / m [-]; 0.25 when absent"},
+    {"rating", "min_safety_bending", GR_KEY_REAL, OPEN_LO, 0, 10, NULL,
+     "required S_Fmin [-]; 1.4 when absent (assumption: a usual minimum, ISO fixes none)"},
+    {"rating", "min_safety_contact", GR_KEY_REAL, OPEN_LO, 0, 10, NULL,
+     "required S_Hmin [-]; 1.0 when absent (assumption: a usual minimum, ISO fixes none)"},
     {"lubricant", "viscosity_cP", GR_KEY_REAL, REQ | OPEN_LO, 0, 1e5, NULL,
      "dynamic viscosity of the oil at the contact's inlet temperature [cP = mPa*s]"},
     {"surface", "roughness_rms_um", GR_KEY_REAL, REQ | OPEN_LO, 0, 100, NULL,
@@ -363,6 +399,61 @@ load_dynamics(const gr_config *c, gr_gearset *g)
     return rc;
 }
 
+/* [material] grade and [rating]: the inputs of condition e), defaults as the schema states. */
+static int
+load_rating(const gr_config *c, gr_gearset *g)
+{
+    gr_rating_input *r = &g->rating_in;
+    int grade = 1;
+    int rc = GR_OK;
+    if (gr_config_has(c, "material", "grade"))
+        rc = gr_config_choice(c, "material", "grade", &grade);
+    if (rc != GR_OK)
+        return rc;
+    static const char *const grade_name[3] = {"case-hardened-ML", "case-hardened-MQ",
+                                              "case-hardened-ME"};
+    snprintf(g->material_grade, sizeof g->material_grade, "%s", grade_name[grade]);
+    *r = (gr_rating_input){
+        .torque_n_m = g->power_w / (g->speed_rpm * 2.0 * GR_PI / 60.0),
+        .speed_rpm = g->speed_rpm,
+        .youngs_modulus_pa = g->youngs_modulus_pa, .poisson_ratio = g->poisson_ratio,
+        .k_a = 1.0, .k_v = 1.1, .k_hbeta = 1.15, .k_halpha = 1.0,
+        .sigma_hlim_pa = grade_sigma_mpa[grade][0] * 1e6,
+        .sigma_flim_pa = grade_sigma_mpa[grade][1] * 1e6,
+        .rack_tip_radius_coef = {0.25, 0.25}, .s_hmin = 1.0, .s_fmin = 1.4,
+    };
+    if (rc == GR_OK) rc = opt_real(c, "material", "sigma_Hlim_MPa", 1e6, &r->sigma_hlim_pa);
+    if (rc == GR_OK) rc = opt_real(c, "material", "sigma_Flim_MPa", 1e6, &r->sigma_flim_pa);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "torque_Nm", 1.0, &r->torque_n_m);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "speed_rpm", 1.0, &r->speed_rpm);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "application_factor", 1.0, &r->k_a);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "dynamic_factor", 1.0, &r->k_v);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "face_load_factor", 1.0, &r->k_hbeta);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "transverse_load_factor", 1.0, &r->k_halpha);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "pinion_rack_tip_radius_coef", 1.0,
+                                   &r->rack_tip_radius_coef[0]);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "wheel_rack_tip_radius_coef", 1.0,
+                                   &r->rack_tip_radius_coef[1]);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "min_safety_bending", 1.0, &r->s_fmin);
+    if (rc == GR_OK) rc = opt_real(c, "rating", "min_safety_contact", 1.0, &r->s_hmin);
+    return rc;
+}
+
+/* Condition e): rate the pair and set its check; a pair ISO's formulas do not take (contact
+ * ratio 2 or more, a rack radius that does not fit) keeps e) "not evaluated", with the reason. */
+static void
+rate(gr_gearset *g)
+{
+    g->rating_ok = gr_rating_compute(&g->spec, &g->geom, &g->rating_in, &g->rating) == GR_OK;
+    if (g->rating_ok) {
+        gr_rating_check(&g->rating, &g->rating_in, &g->geom.checks[4]);
+        return;
+    }
+    snprintf(g->rating_error, sizeof g->rating_error, "%s", gr_errmsg());
+    g->geom.checks[4].note = "not rated: ISO 6336 method B does not take this pair (see the "
+                             "rating's reason)";
+}
+
 static int
 load_all(const gr_config *c, gr_gearset *g)
 {
@@ -404,6 +495,9 @@ load_all(const gr_config *c, gr_gearset *g)
     if (rc != GR_OK)
         return rc;
     rc = load_stiffness(c, g);
+    if (rc != GR_OK)
+        return rc;
+    rc = load_rating(c, g);
     if (rc != GR_OK)
         return rc;
     g->beyond_pitch_published = NAN;
@@ -576,6 +670,8 @@ load(const char *path, gr_gearset *out, bool model)
         rc = gr_geometry_compute(&out->spec, &out->geom);
         if (rc != GR_OK)
             geometry_fault(rc, c, out);
+        else
+            rate(out);
     }
     if (rc == GR_OK && model)
         rc = check_model(c, out);
