@@ -19,6 +19,14 @@ void gr_numeric_init(void);
  * squares. GR_EINVAL for bad sizes or a rank-deficient X, GR_ENOMEM, GR_OK. */
 int gr_lsq_fit(const double *x, size_t n, size_t p, const double *y, double *c, double *chisq);
 
+/* Nelder-Mead minimisation (GSL's nmsimplex2) of f over n >= 1 variables from x (in: the
+ * start, out: the best point found), with initial steps step[n]. It stops when the simplex's
+ * characteristic size falls below size_tol (converged, GR_OK) or after max_iter iterations
+ * (GR_ESOLVER with a message; x and *fmin still hold the best point). *iters (may be NULL)
+ * receives the iterations taken. f may return a large finite value for infeasible points. */
+int gr_nelder_mead(double (*f)(const double *x, void *ctx), void *ctx, size_t n, double *x,
+                   const double *step, double size_tol, int max_iter, int *iters, double *fmin);
+
 /* Discrete wavelet transform of a signal whose length n is a power of two (>= 2). GSL's
  * transform treats the signal as periodic; callers that need clean ends extend it first.
  * Coefficients are in GSL's packed order: [0] the coarsest scaling coefficient, then the

@@ -1,4 +1,5 @@
-/* src/base/numeric.c: least squares and wavelet transforms (the one file that includes GSL).
+/* src/base/numeric.c: least squares, Nelder-Mead and wavelet transforms (the one file that
+ * includes GSL).
  *
  * gsl_multifit_linear solves the least-squares problem by SVD, so a badly conditioned
  * Fourier design matrix is handled gracefully; its rank is checked, not assumed.
@@ -11,6 +12,7 @@
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit.h>
+#include <gsl/gsl_multimin.h>
 #include <gsl/gsl_wavelet.h>
 
 #include <stdlib.h>
@@ -65,6 +67,71 @@ out:
     gsl_vector_free(gy);
     gsl_matrix_free(cov);
     gsl_matrix_free(gx);
+    return rc;
+}
+
+typedef struct {
+    double (*f)(const double *x, void *ctx);
+    void *ctx;
+} nm_closure;
+
+static double
+nm_call(const gsl_vector *v, void *params)
+{
+    const nm_closure *c = params;
+    return c->f(v->data, c->ctx); /* a fresh gsl_vector is contiguous (stride 1) */
+}
+
+int
+gr_nelder_mead(double (*f)(const double *x, void *ctx), void *ctx, size_t n, double *x,
+               const double *step, double size_tol, int max_iter, int *iters, double *fmin)
+{
+    gr_numeric_init();
+    if (n == 0)
+        return gr_error(GR_EINVAL, "Nelder-Mead needs at least one variable: '%zu'", n);
+    nm_closure c = {f, ctx};
+    gsl_multimin_function fn = {nm_call, n, &c};
+    gsl_vector *x0 = gsl_vector_alloc(n), *ss = gsl_vector_alloc(n);
+    gsl_multimin_fminimizer *s = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2,
+                                                               n);
+    int rc = GR_ENOMEM, it = 0;
+    if (!x0 || !ss || !s) {
+        gr_error(GR_ENOMEM, "out of memory for a Nelder-Mead of %zu variables: '%s'", n, "nm");
+        goto out;
+    }
+    memcpy(x0->data, x, n * sizeof *x);
+    memcpy(ss->data, step, n * sizeof *step);
+    int st = gsl_multimin_fminimizer_set(s, &fn, x0, ss);
+    if (st != GSL_SUCCESS) {
+        rc = gr_error(GR_ESOLVER, "Nelder-Mead could not start (%s): '%s'", gsl_strerror(st),
+                      "nm");
+        goto out;
+    }
+    rc = GR_ESOLVER;
+    for (it = 1; it <= max_iter; it++) {
+        st = gsl_multimin_fminimizer_iterate(s);
+        if (st != GSL_SUCCESS)
+            break; /* no further progress possible: judged by the size below */
+        if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), size_tol) == GSL_SUCCESS) {
+            rc = GR_OK;
+            break;
+        }
+    }
+    if (rc != GR_OK && gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), size_tol)
+                           == GSL_SUCCESS)
+        rc = GR_OK;
+    memcpy(x, gsl_multimin_fminimizer_x(s)->data, n * sizeof *x);
+    if (fmin)
+        *fmin = gsl_multimin_fminimizer_minimum(s);
+    if (rc != GR_OK)
+        gr_error(GR_ESOLVER, "Nelder-Mead did not converge in %d iterations (simplex size %g, "
+                 "asked %g): '%s'", max_iter, gsl_multimin_fminimizer_size(s), size_tol, "nm");
+out:
+    if (iters)
+        *iters = it > max_iter ? max_iter : it;
+    gsl_multimin_fminimizer_free(s);
+    gsl_vector_free(ss);
+    gsl_vector_free(x0);
     return rc;
 }
 

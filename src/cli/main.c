@@ -28,6 +28,7 @@ typedef struct {
 
 static const subcommand subcommands[] = {
     {"geometry", cmd_geometry, "derived geometry of gear pairs (Table 1), side by side"},
+    {"design", cmd_design, "the least-mass GMBP satisfying a)-e) of Section 3 (ISO 6336)"},
     {"stiffness", cmd_stiffness, "mesh stiffness over a mesh period, load share, Fourier fit"},
     {"simulate", cmd_simulate, "bearing-cover accelerations of the CL-100 setups (a recording)"},
     {"report", cmd_report, "the simulation-versus-test report of a session, with its claims"},
