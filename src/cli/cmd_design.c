@@ -426,10 +426,11 @@ cmd_design(int argc, char **argv)
                    ref.feasible ? "satisfies a)-e)" : "fails a)-e)");
             for (int k = 0; k < 5; k++)
                 printf("  %-24s margin %+.4f %s\n", cond_name[k], ref.margin[k], cond_unit[k]);
-            printf("  against the lambda front: the lightest design at least as good weighs "
-                   "%+.4f kg more; the best no heavier has lambda %+.4f more\n", dm[0], dv[0]);
-            printf("  against the contact-ratio front: %+.4f kg; contact ratio %+.4f\n", dm[1],
-                   dv[1]);
+            printf("  against the lambda front: the lightest design with at least its lambda "
+                   "differs in mass by %+.4f kg (< 0: lighter); the best no heavier differs in "
+                   "lambda by %+.4f\n", dm[0], dv[0]);
+            printf("  against the contact-ratio front: mass %+.4f kg; contact ratio %+.4f\n",
+                   dm[1], dv[1]);
         } else if (o.against) {
             printf("\n%s: not a valid candidate of this spec (%s)\n", o.against, ref.reason);
         }
