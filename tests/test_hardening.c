@@ -856,39 +856,42 @@ analyze_fails_with(const char *sidecar_path, const char *message)
     tu_run_free(&r);
 }
 
-/* A text row longer than the reader's line (65534 characters), a row of 65 columns (64 at
- * most) and a row with a NUL byte are refused naming the file and the line. */
+/* A text row longer than the reader's line (1 MiB), a row of 4097 columns (4096 at most)
+ * and a row with a NUL byte are refused naming the file and the line. */
 static void
 test_a_text_row_too_long_or_too_wide_is_refused_naming_its_line(void **state)
 {
     (void)state;
     char *dir = tu_tempdir();
-    size_t n = 70000;
+    size_t n = 1100000;
     char *text = malloc(n + 64);
     assert_non_null(text);
     strcpy(text, "1.0\n2.0\n");
     size_t k = strlen(text);
-    memset(text + k, '1', n); /* line 3: 70000 digits */
+    memset(text + k, '1', n); /* line 3: 1.1 million digits */
     strcpy(text + k + n, "\n3.0\n");
     tu_write(tu_path(dir, "long.csv"), text);
     free(text);
     sidecar(tu_path(dir, "long.ini"), "long.csv", 1, "fs_hz = 4096\n");
-    analyze_fails_with(tu_path(dir, "long.ini"), "long.csv:3: line longer than 65534 characters");
+    analyze_fails_with(tu_path(dir, "long.ini"), "long.csv:3: line longer than 1048576 characters");
 
-    char row[65 * 4 + 2] = "";
-    for (int c = 0; c < 65; c++)
-        strcat(row, c ? ",0.5" : "0.5");
+    char *row = malloc(4097 * 4 + 2);
+    assert_non_null(row);
+    row[0] = '\0';
+    for (int c = 0; c < 4097; c++)
+        strcpy(row + (c ? 3 + 4 * (c - 1) : 0), c ? ",0.5" : "0.5");
     strcat(row, "\n");
     tu_write(tu_path(dir, "wide.csv"), row);
+    free(row);
     sidecar(tu_path(dir, "wide.ini"), "wide.csv", 1, "fs_hz = 4096\n");
-    analyze_fails_with(tu_path(dir, "wide.ini"), "more than 64");
+    analyze_fails_with(tu_path(dir, "wide.ini"), "wide.csv:1: more than 4096 columns");
 
-    /* A NUL byte in a row: refused as a control byte, and a NUL early in a 70000-byte row no
+    /* A NUL byte in a row: refused as a control byte, and a NUL early in a 1.1 MB row no
      * longer hides its length. (Found here: the reader took the length with strlen after
      * fgets, so "1\0002" read as 1, and the long row passed as short, its remainder read as
      * further rows.) */
     for (int hide_long = 0; hide_long < 2; hide_long++) {
-        size_t len = hide_long ? 70000 : 1;
+        size_t len = hide_long ? 1100000 : 1;
         char *b = malloc(len + 16);
         assert_non_null(b);
         memcpy(b, "0\n1\0", 5);
@@ -901,7 +904,7 @@ test_a_text_row_too_long_or_too_wide_is_refused_naming_its_line(void **state)
         free(b);
         sidecar(tu_path(dir, "nul.ini"), "nul.csv", 1, "fs_hz = 4096\n");
         analyze_fails_with(tu_path(dir, "nul.ini"),
-                           hide_long ? "nul.csv:2: line longer than 65534 characters"
+                           hide_long ? "nul.csv:2: line longer than 1048576 characters"
                                      : "nul.csv:2: not a text file (control byte 0x00)");
     }
     tu_rmdir(dir);
@@ -930,9 +933,15 @@ test_too_many_channels_are_refused(void **state)
 {
     (void)state;
     char *dir = tu_tempdir();
+    /* A file may hold more channels than are analysed (text up to 4096 columns): a 65-channel
+     * WAV with one described is read, the rest named as not analysed. */
     write_wav(tu_path(dir, "many.wav"), 65, 4096, 65u * 2u * 4096u * 4u);
     sidecar(tu_path(dir, "many.ini"), "many.wav", 1, "");
-    analyze_fails_with(tu_path(dir, "many.ini"), "more than 64 channels in the file: '65'");
+    tu_result ok = tu_run("analyze", tu_path(dir, "many.ini"), NULL);
+    if (ok.status != 0)
+        fail_msg("analyze many.ini: exit %d, stderr: %s", ok.status, ok.err);
+    tu_assert_contains(ok.out, "more channels of the file have no [channel.N] section");
+    tu_run_free(&ok);
     write_wav(tu_path(dir, "w40.wav"), 40, 4096, 40u * 2u * 4096u * 4u);
     sidecar(tu_path(dir, "w40.ini"), "w40.wav", 33, "");
     analyze_fails_with(tu_path(dir, "w40.ini"), "more than 32 channels: '[channel.33]'");

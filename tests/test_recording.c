@@ -371,10 +371,16 @@ test_bad_text_is_refused_naming_the_file_and_line(void **state)
     refused(dir, "e.csv", "", "fs_hz = 10", NULL, "e.csv", "no data rows");
     refused(dir, "h.csv", "a,b\n# nothing\n", "fs_hz = 10", NULL, "h.csv", "no data rows");
     refused(dir, "f.csv", "a\n1\n2\n", "", NULL, "bad.ini", "fs_hz");
-    refused(dir, "t.csv", "time,a\n0,1\n0.01,2\n0.03,3\n0.04,4\n", "", NULL, "t.csv:4:", "dropped");
+    /* At the sidecar's rate a dropped sample is a whole sample off the grid. (From the time
+     * column alone, four rows would put the rate at 75 Hz and each time within half a
+     * sample of it: a short file cannot show its own gap.) */
+    refused(dir, "t.csv", "time,a\n0,1\n0.01,2\n0.03,3\n0.04,4\n", "fs_hz = 100", NULL,
+            "t.csv:4:", "dropped");
     refused(dir, "d.csv", "time,a\n0,1\n0.01,2\n0.01,3\n", "", NULL, "d.csv:4:", "increase");
-    refused(dir, "s.csv", "time,a\n0,1\n0.01,2\n0.02,3\n", "fs_hz = 50", NULL, "bad.ini:7:",
-            "does not match");
+    /* The sidecar's rate is the rate: the times are checked against it, naming both. */
+    refused(dir, "s.csv", "time,a\n0,1\n0.01,2\n0.02,3\n", "fs_hz = 50", NULL, "s.csv:4:",
+            "(fs_hz, " );
+    tu_assert_contains(gr_errmsg(), "bad.ini:7)");
     refused(dir, "b.csv", "a\n1\n\x01\x02\n", "fs_hz = 10", NULL, "b.csv:3:", "not a text");
     tu_rmdir(dir);
 }

@@ -80,6 +80,12 @@ typedef struct {
     bool integer_pcm;                /* full scale known: clipping can be detected */
     int file_channels;
     long long frames;                /* frames of the file */
+    /* What the sidecar tells the file's reader (source.h's gr_source_opts). */
+    int time_column;                 /* 1-based; 0: by its name; -1: none */
+    char time_name[200];             /* or the time column's header text; "" */
+    double fs_given_hz;              /* the sidecar's fs_hz, 0 when not given */
+    char opts_where[GR_REC_PATH_MAX + 16]; /* "x.ini:7": where fs_hz / time_column is */
+    char variable[200];              /* MAT variable / TDMS group; "" */
     gr_channel_desc ch[GR_REC_MAX_CHANNELS]; /* the analysed channels, in file order */
     size_t nch;
     char warnings[GR_REC_MAX_WARNINGS][256];

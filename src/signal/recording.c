@@ -37,6 +37,8 @@ const gr_key_spec gr_recording_schema[] = {
     {"recording", "description", GR_KEY_TEXT, 0, 0, 0, NULL, "free text"},
     {"recording", "fs_hz", GR_KEY_REAL, OPEN_LO, 0, 1e7, NULL,
      "sample rate [Hz]: required for text without a time column, else checked against the file"},
+    {"recording", "time_column", GR_KEY_TEXT, 0, 0, 0, NULL,
+     "text: the time column, 1-based or as the header writes it; none: no column is time"},
     {"recording", "gear", GR_KEY_TEXT, 0, 0, 0, NULL,
      "gear config of the pair (relative to this sidecar); needs condition"},
     {"recording", "condition", GR_KEY_TEXT, 0, 0, 0, NULL,
@@ -94,10 +96,37 @@ warn(gr_recording *r, const char *fmt, ...)
 }
 
 static gr_source *
-open_source(const char *path)
+open_source(const gr_recording *r)
 {
-    gr_outfile_protect(path); /* the recording itself: never an output of this run */
-    return gr_source_is_text(path) ? gr_text_source_open(path) : gr_sndfile_source_open(path);
+    gr_outfile_protect(r->path); /* the recording itself: never an output of this run */
+    gr_source_opts o = {r->time_column, r->time_name[0] ? r->time_name : NULL, r->fs_given_hz,
+                        r->opts_where[0] ? r->opts_where : NULL,
+                        r->variable[0] ? r->variable : NULL};
+    return gr_source_is_text(r->path) ? gr_text_source_open(r->path, &o)
+                                      : gr_sndfile_source_open(r->path);
+}
+
+/* time_column = 3, = "Zeit [s]" or = none. */
+static int
+read_time_column(const gr_config *c, gr_recording *r)
+{
+    const char *s = NULL;
+    if (!gr_config_has(c, "recording", "time_column"))
+        return GR_OK;
+    gr_config_text(c, "recording", "time_column", &s);
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (strcmp(s, "none") == 0)
+        r->time_column = GR_TIME_NONE;
+    else if (end != s && *end == '\0') {
+        if (v < 1 || v > 1000000)
+            return gr_error(GR_EINVAL, "%s:%d: time_column must be a column from 1, a header "
+                            "name or none: '%s'", gr_config_path(c),
+                            gr_config_line(c, "recording", "time_column"), s);
+        r->time_column = (int)v;
+    } else
+        snprintf(r->time_name, sizeof r->time_name, "%s", s);
+    return GR_OK;
 }
 
 static int
@@ -155,8 +184,13 @@ read_sidecar(const gr_config *c, gr_recording *r)
     r->provenance = prov == 1 ? GR_PROVENANCE_SYNTHETIC : GR_PROVENANCE_MEASURED;
     copy_text(c, "recording", "source", r->source, sizeof r->source);
     int rc = gr_path_beside(path, file, r->path, sizeof r->path);
-    if (rc != GR_OK)
+    if (rc != GR_OK || (rc = read_time_column(c, r)) != GR_OK)
         return rc;
+    if (gr_config_has(c, "recording", "fs_hz"))
+        gr_config_real(c, "recording", "fs_hz", &r->fs_given_hz);
+    int wl = gr_config_line(c, "recording", r->fs_given_hz > 0 ? "fs_hz" : "time_column");
+    if (wl > 0)
+        snprintf(r->opts_where, sizeof r->opts_where, "%s:%d", path, wl);
     /* fopen opens a folder for reading on Linux, which then reads as an empty file. */
     struct stat st;
     if (stat(r->path, &st) == 0 && S_ISDIR(st.st_mode))
@@ -211,6 +245,35 @@ check_channel_name(const gr_config *c, const char *sec, const char *name)
                             "name cannot: '%s'", gr_config_path(c), gr_config_line(c, sec, "name"),
                             sec, *p == ',' ? "a comma" : *p == '"' ? "a double quote"
                             : "a control character", name);
+    return GR_OK;
+}
+
+/* A unit the file states for an analysed channel (a unit row, `a1 [g]`) must agree with the
+ * sidecar's where the scale does not convert: an export in g read as m/s^2 with scale 1 is
+ * off by 9.8. A unit that is no acceleration (V, mV) is what the calibration turns into one. */
+static int
+check_units(const gr_config *c, const gr_recording *r, const gr_source_info *in)
+{
+    if (!in->units)
+        return GR_OK;
+    for (size_t k = 0; k < r->nch; k++) {
+        const gr_channel_desc *d = &r->ch[k];
+        const char *fu = in->units[d->index - 1], *acc = gr_source_accel_unit(fu);
+        char sec[32];
+        snprintf(sec, sizeof sec, "channel.%d", d->index);
+        const char *mine = gr_accel_unit_name(d->unit);
+        if (acc && strcmp(acc, mine) != 0 && d->scale == 1.0)
+            return gr_error(GR_EINVAL, "%s:%d: [%s] says unit = %s with scale 1, but the file "
+                            "states '%s' for its channel %d (give the unit the file has, or the "
+                            "scale between them): '%s'", gr_config_path(c),
+                            gr_config_line(c, sec, "unit"), sec, mine, fu, d->index, r->path);
+        if (acc && gr_config_has(c, sec, "sensitivity_mV_per_g"))
+            return gr_error(GR_EINVAL, "%s:%d: [%s] calibrates volts (sensitivity_mV_per_g), but "
+                            "the file states '%s' for its channel %d, already an acceleration: "
+                            "'%s'", gr_config_path(c),
+                            gr_config_line(c, sec, "sensitivity_mV_per_g"), sec, fu, d->index,
+                            r->path);
+    }
     return GR_OK;
 }
 
@@ -298,7 +361,7 @@ gr_recording_open(const char *sidecar, gr_recording *r)
         return gr_errcode(); /* GR_EIO, GR_EFORMAT, GR_EINVAL or GR_ENOMEM, as the loader said */
     gr_source *src = NULL;
     int rc = read_sidecar(c, r);
-    if (rc == GR_OK && !(src = open_source(r->path)))
+    if (rc == GR_OK && !(src = open_source(r)))
         rc = gr_errcode(); /* GR_EIO, GR_EFORMAT or GR_ENOMEM, as the source said */
     if (rc == GR_OK) {
         const gr_source_info *in = &src->info;
@@ -327,20 +390,27 @@ gr_recording_open(const char *sidecar, gr_recording *r)
                               "%.10g Hz: '%s'", sidecar, line, fs_given, in->fs_hz, r->path);
         }
     }
-    bool described[GR_REC_MAX_CHANNELS > 64 ? GR_REC_MAX_CHANNELS : 64] = {false};
-    if (rc == GR_OK && r->file_channels > 64)
-        rc = gr_error(GR_EFORMAT, "%s: more than 64 channels in the file: '%d'", r->path,
-                      r->file_channels);
+    bool *described = NULL;
+    if (rc == GR_OK && !(described = gr_calloc((size_t)r->file_channels + 1, sizeof *described)))
+        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", r->path);
     if (rc == GR_OK)
         rc = read_channels(c, r, described);
+    if (rc == GR_OK)
+        rc = check_units(c, r, &src->info);
     if (rc == GR_OK) {
+        int undescribed = 0;
         for (int i = 0; i < r->file_channels; i++)
-            if (!described[i])
+            if (!described[i] && ++undescribed > 8 && r->file_channels > 9) {
+                warn(r, "%d more channels of the file have no [channel.N] section: not analysed",
+                     r->file_channels - i);
+                break;
+            } else if (!described[i])
                 warn(r, "channel %d of the file has no [channel.%d] section: not analysed",
                      i + 1, i + 1);
         if (r->provenance == GR_PROVENANCE_SYNTHETIC)
             warn(r, "synthetic recording (%s), not a measurement", r->source);
     }
+    free(described);
     if (src)
         src->close(src);
     gr_config_free(c);
@@ -354,7 +424,8 @@ gr_recording_open(const char *sidecar, gr_recording *r)
 struct gr_rec_reader {
     const gr_recording *rec;
     gr_source *src;
-    double *buf;             /* READ_BLOCK frames of the file's channels */
+    double *buf;             /* block frames of the file's channels */
+    size_t block;            /* READ_BLOCK, fewer for a file of many channels (4096 columns) */
     double clip_level;       /* normalised largest positive code; INFINITY: no full scale */
     double clip_lsb;         /* one code, 2^-(b-1): the most negative code is -clip_level - lsb */
     long long clipped[GR_REC_MAX_CHANNELS];
@@ -371,7 +442,7 @@ gr_rec_reader_open(const gr_recording *rec)
         return NULL;
     }
     r->rec = rec;
-    if (!(r->src = open_source(rec->path))) {
+    if (!(r->src = open_source(rec))) {
         free(r);
         return NULL;
     }
@@ -380,7 +451,10 @@ gr_rec_reader_open(const gr_recording *rec)
         gr_rec_reader_close(r);
         return NULL;
     }
-    if (!(r->buf = gr_malloc(READ_BLOCK * (size_t)rec->file_channels * sizeof *r->buf))
+    /* At most 2 MiB of doubles a block, whatever the file's width. */
+    r->block = (size_t)rec->file_channels <= 64 ? READ_BLOCK
+                                                 : 262144 / (size_t)rec->file_channels + 1;
+    if (!(r->buf = gr_malloc(r->block * (size_t)rec->file_channels * sizeof *r->buf))
         || !(r->file_scale = gr_calloc((size_t)rec->file_channels, sizeof *r->file_scale))) {
         gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
         gr_rec_reader_close(r);
@@ -414,7 +488,7 @@ gr_rec_reader_read(gr_rec_reader *r, double *frames, size_t max, size_t *got)
         scale[k] = rec->ch[k].scale;
     }
     while (done < max) {
-        size_t want = max - done < READ_BLOCK ? max - done : READ_BLOCK, n = 0;
+        size_t want = max - done < r->block ? max - done : r->block, n = 0;
         int rc = r->src->read(r->src, r->buf, want, &n);
         if (rc != GR_OK)
             return rc;

@@ -21,7 +21,22 @@ typedef struct {
     bool integer_pcm;      /* normalised integer samples: full scale is known */
     int bits;              /* bits of integer PCM, 0 otherwise */
     char format[64];       /* "WAV, 16-bit PCM", "text, comma-separated" */
+    /* Per channel, as the file names them (NULL when it names none; "" for one it does
+     * not name), owned by the source: names and units ("" when not stated). */
+    const char *const *names;
+    const char *const *units;
 } gr_source_info;
+
+/* What the sidecar tells a source before it opens the file. */
+#define GR_TIME_AUTO 0   /* time_column: found by its name */
+#define GR_TIME_NONE (-1) /* time_column = none: no column is time */
+typedef struct {
+    int time_column;       /* 1-based column, GR_TIME_AUTO or GR_TIME_NONE */
+    const char *time_name; /* or the column's header text; NULL */
+    double fs_hz;          /* the sidecar's rate, 0 when it gives none */
+    const char *where;     /* "x.ini:7", the sidecar line of fs_hz / time_column, for messages */
+    const char *variable;  /* MAT: the variable; TDMS: the group; NULL: the only one */
+} gr_source_opts;
 
 typedef struct gr_source gr_source;
 
@@ -41,9 +56,13 @@ struct gr_source {
 /* libsndfile's formats; NULL with a message naming the path on failure. */
 gr_source *gr_sndfile_source_open(const char *path);
 
+/* The canonical name ("g", "m/s^2") of an acceleration unit as files write it ("m/s²",
+ * "m/s2", "G"), NULL for any other unit or NULL. */
+const char *gr_source_accel_unit(const char *unit);
+
 /* Delimited text: checked whole on open (a first pass that keeps nothing but counts), so
  * that a bad line is refused before any analysis. */
-gr_source *gr_text_source_open(const char *path);
+gr_source *gr_text_source_open(const char *path, const gr_source_opts *opts);
 
 /* True when the path names a text export (.csv, .txt, .tsv, .dat), by its extension. */
 bool gr_source_is_text(const char *path);

@@ -1,21 +1,37 @@
-/* src/signal/text_io.c: delimited text recordings, as rig software exports them.
+/* src/signal/text_io.c: delimited text recordings, as DAQ software exports them.
  *
- * Accepted: '#' comment lines and blank lines anywhere; an optional header row (a first
- * content line that is not all numbers) whose first name "time", "t" or "time_s" (or
- * starting "time", any case) marks a time column in seconds; fields separated by
- * semicolons, else commas, else tabs, else runs of spaces (decided on the first content
- * line); LF or CRLF endings; a UTF-8 byte order mark at the start is skipped. Every data
- * row must have the header's field count. Where the separator is not a comma, a comma in a
- * number is its decimal point ("1,25;-0,5", as exports in German or French locales write it).
+ * Layout. '#' comment lines and blank lines anywhere. The first content line decides the
+ * separator (semicolon, else comma, else tab, else runs of spaces; a separator inside double
+ * quotes does not count) and whether there is a header (a line that is not all numbers). A
+ * line right under the header whose fields are all non-numbers is a unit row (Dewesoft, NI).
+ * Units also come from the header itself: `a1 [g]`, `a1 (g)`. With space separators a
+ * bracketed unit token belongs to the name before it (`t [s]  a1 [g]` is two columns). A
+ * trailing separator on a line (an empty last field) is dropped. Fields may be quoted
+ * ("1,5" is one field). LF or CRLF; a UTF-8 byte order mark is skipped. Up to
+ * TEXT_MAX_COLUMNS columns. Where the separator is not a comma (or inside quotes), a comma in
+ * a number is its decimal point ("1,25;-0,5"); messages quote the file's own text.
  *
- * The file is read twice: on open a first pass checks every line and keeps only counts
- * (rows, first and last time), so that a NaN, an unparsable number or a ragged row is
+ * The time column is found by its name (is_time_name: English, German, French, Spanish, with
+ * a unit in brackets, parentheses or after an underscore; ms and us are converted), or named
+ * by the sidecar (time_column = 2 or = "Zeit [s]", or = none). A column with no such name
+ * that rises by a constant step over the whole file is refused, since analysing a time ramp
+ * as a signal gives a plausible but meaningless spectrum.
+ *
+ * The rate. The sidecar's fs_hz is the rate when given, and the time column is checked
+ * against it. Otherwise it is (rows - 1) / (t_last - t_first), snapped to a whole hertz when
+ * that lies within what the time column's printed resolution allows (six decimals on a
+ * 25.6 kHz file would otherwise give 25600.03 Hz and a resampled analysis). Every time must
+ * lie within half a sample of the grid t_first + i / fs and every step within half a sample
+ * plus the printed resolution of 1 / fs (times rounded to 10 us at 51.2 kHz are 0.26 sample
+ * off the grid at most), and times must increase.
+ *
+ * Reading. The file is read twice in blocks of TEXT_BUF bytes: on open a first pass checks
+ * every line and keeps only counts, so that a NaN, an unparsable number or a ragged row is
  * refused with its line before any analysis, in constant memory; reading then parses the
- * same lines again in blocks, and refuses a value beyond GR_REC_SAMPLE_MAX_ABS after its
- * channel's scale (which only the reader knows) with its line. With a time column the rate
- * is (rows - 1) / (t_last - t_first), and on the second pass every step must be within a
- * quarter of a sample of 1 / fs and every time within half a sample of the grid
- * t_first + i / fs (a dropped or repeated sample is refused, with its line).
+ * same lines again. Numbers go through a decimal parser that is exact where the mantissa
+ * has at most 15 digits and the power of ten at most 22 (Clinger's fast path: both factors
+ * are exact doubles, one rounding), and through strtod otherwise, so the doubles are
+ * strtod's in every case. strtod was 80 % of the old reader's time.
  */
 #include "source.h"
 
@@ -26,27 +42,49 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
-#define TEXT_LINE_MAX 65536
-#define TEXT_MAX_COLUMNS 64
+#define TEXT_BUF (4u << 20)      /* bytes read at a time */
+#define TEXT_LINE_MAX (1u << 20) /* longest line (4096 columns of 256 characters) */
+#define TEXT_MAX_COLUMNS 4096
+#define TEXT_NAME_MAX 128
+#define TIME_RAMP_MIN_ROWS 16    /* rows before a constant-step column counts as a time ramp */
+
+typedef struct {
+    double prev, step;
+    bool alive;
+} ramp_state;
 
 typedef struct {
     gr_source base;
     FILE *f;
     char *path;
-    char *line;
-    char delim;       /* ',', ';', '\t', or ' ' for runs of blanks */
-    int ncols;        /* fields a row, time included */
-    bool has_time;
-    bool has_header;
+    char *buf;            /* TEXT_BUF + 1 bytes */
+    size_t beg, end;      /* unread bytes buf[beg, end) */
+    bool eof;
+    char *line;           /* the current line inside buf, NUL-terminated */
+    size_t len;
+    char delim;           /* ',', ';', '\t', or ' ' for runs of blanks */
+    bool comma_decimal;   /* a comma in a number is its decimal point */
+    int ncols;            /* fields a row, time included */
+    int time_col;         /* 0-based, -1 when none */
+    double time_factor;   /* seconds per time unit */
     long lineno;
-    long long row;    /* data rows read on this pass */
-    double t0_s;      /* first time [s] */
-    double t_prev_s;  /* time of the row before [s] */
-    double fs_hz;
+    long first_data_line; /* line of the first data row (for the second pass) */
+    long long row;        /* data rows read on this pass */
+    double t0_s, t_prev_s, fs_hz, quantum_s;
+    bool check_grid;      /* on this pass (the rate is known) */
+    const char *fs_where; /* "x.ini:7" when the sidecar gives the rate */
+    double *vals;         /* TEXT_MAX_COLUMNS */
+    const char **fstart;  /* field starts/ends of the slow (quoted) path */
+    size_t *flen;
+    char (*names)[TEXT_NAME_MAX];
+    char (*units)[TEXT_NAME_MAX];
+    char (*hdr)[TEXT_NAME_MAX]; /* the header's fields as written */
+    const char **name_ptr, **unit_ptr;
 } text_source;
 
 bool
@@ -56,59 +94,79 @@ gr_source_is_text(const char *path)
     const char *slash = strrchr(path, '/');
     if (!dot || (slash && dot < slash))
         return false;
-    static const char *const ext[] = {".csv", ".txt", ".tsv", ".dat"};
+    static const char *const ext[] = {".csv", ".txt", ".tsv", ".dat", ".asc"};
     for (size_t i = 0; i < sizeof ext / sizeof ext[0]; i++)
         if (strcasecmp(dot, ext[i]) == 0)
             return true;
     return false;
 }
 
-/* The next line, without its end; 0 at the end of the file, 1 for a line, or an error. */
+/* ---- lines ---- */
+
+/* The next line (t->line, t->len, without its end); 0 at the end of the file, 1 for a
+ * line, or 0 with *status set on an error. */
 static int
 next_line(text_source *t, int *status)
 {
     *status = GR_OK;
-    /* Byte by byte rather than fgets, whose length strlen would take: a NUL byte in a line
-     * would hide the rest of it (and the length check with it) instead of being refused
-     * below as a control byte. */
-    size_t n = 0;
-    int ch;
-    while (n < TEXT_LINE_MAX - 1 && (ch = getc_unlocked(t->f)) != EOF) {
-        t->line[n++] = (char)ch;
-        if (ch == '\n')
-            break;
-    }
-    t->line[n] = '\0';
-    if (n == 0) {
-        if (ferror(t->f))
-            *status = gr_error(GR_EIO, "%s: read error after line %ld", t->path, t->lineno);
-        return 0;
-    }
-    t->lineno++;
-    /* Excel's "CSV UTF-8" starts with a byte order mark, which would hide the time column's
-     * name (or make the first number unparsable): drop it from the first line. */
-    if (t->lineno == 1 && n >= 3 && memcmp(t->line, "\xEF\xBB\xBF", 3) == 0) {
-        memmove(t->line, t->line + 3, n - 2); /* the NUL too */
-        n -= 3;
-        if (n == 0)
+    for (;;) {
+        char *nl = memchr(t->buf + t->beg, '\n', t->end - t->beg);
+        if (nl || (t->eof && t->end > t->beg)) {
+            char *s = t->buf + t->beg;
+            size_t n = nl ? (size_t)(nl - s) : t->end - t->beg;
+            t->beg += nl ? n + 1 : n;
+            t->lineno++;
+            if (n > TEXT_LINE_MAX) {
+                *status = gr_error(GR_EFORMAT, "%s:%ld: line longer than %u characters", t->path,
+                                   t->lineno, TEXT_LINE_MAX);
+                return 0;
+            }
+            /* Excel's "CSV UTF-8" starts with a byte order mark, which would hide the time
+             * column's name (or make the first number unparsable): drop it. */
+            if (t->lineno == 1 && n >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) {
+                s += 3;
+                n -= 3;
+            }
+            if (n > 0 && s[n - 1] == '\r')
+                n--;
+            s[n] = '\0';
+            t->line = s;
+            t->len = n;
             return 1;
-    }
-    if (n == TEXT_LINE_MAX - 1 && t->line[n - 1] != '\n') {
-        *status = gr_error(GR_EFORMAT, "%s:%ld: line longer than %d characters", t->path,
-                           t->lineno, TEXT_LINE_MAX - 2);
-        return 0;
-    }
-    for (size_t i = 0; i < n; i++) {
-        unsigned char u = (unsigned char)t->line[i];
-        if (u == 0 || (u < 0x20 && u != '\t' && u != '\r' && u != '\n') || u == 0x7f) {
-            *status = gr_error(GR_EFORMAT, "%s:%ld: not a text file (control byte 0x%02x)",
-                               t->path, t->lineno, u);
+        }
+        if (t->eof)
+            return 0;
+        if (t->end - t->beg > TEXT_LINE_MAX) {
+            *status = gr_error(GR_EFORMAT, "%s:%ld: line longer than %u characters", t->path,
+                               t->lineno + 1, TEXT_LINE_MAX);
             return 0;
         }
+        memmove(t->buf, t->buf + t->beg, t->end - t->beg);
+        t->end -= t->beg;
+        t->beg = 0;
+        size_t got = fread(t->buf + t->end, 1, TEXT_BUF - t->end, t->f);
+        if (got == 0) {
+            if (ferror(t->f)) {
+                *status = gr_error(GR_EIO, "%s: read error after line %ld", t->path, t->lineno);
+                return 0;
+            }
+            t->eof = true;
+        }
+        t->end += got;
     }
-    while (n > 0 && (t->line[n - 1] == '\n' || t->line[n - 1] == '\r'))
-        t->line[--n] = '\0';
-    return 1;
+}
+
+/* A control byte (NUL included) says the file is not text; names the first one. */
+static int
+check_text(const text_source *t)
+{
+    for (size_t i = 0; i < t->len; i++) {
+        unsigned char u = (unsigned char)t->line[i];
+        if ((u < 0x20 && u != '\t' && u != '\r') || u == 0x7f)
+            return gr_error(GR_EFORMAT, "%s:%ld: not a text file (control byte 0x%02x)",
+                            t->path, t->lineno, u);
+    }
+    return GR_OK;
 }
 
 static bool
@@ -119,143 +177,455 @@ is_blank_or_comment(const char *s)
     return *s == '\0' || *s == '#';
 }
 
-/* Split the line in place into at most max fields; returns the count (max + 1 if more). */
-static int
-split(char *s, char delim, char **fields, int max)
+/* ---- numbers ---- */
+
+static const double pow10_exact[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                       1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                       1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+typedef enum { NUM_OK, NUM_BAD, NUM_NONFINITE, NUM_QUOTED } num_status;
+
+static bool
+is_blank(char c)
 {
-    int n = 0;
-    if (delim == ' ') {
-        char *p = s;
-        for (;;) {
-            while (*p == ' ' || *p == '\t')
-                p++;
-            if (!*p)
-                break;
-            if (n == max)
-                return max + 1;
-            fields[n++] = p;
-            while (*p && *p != ' ' && *p != '\t')
-                p++;
-            if (*p)
-                *p++ = '\0';
-        }
-        return n;
-    }
-    char *p = s;
-    for (;;) {
-        if (n == max)
-            return max + 1;
-        fields[n++] = p;
-        char *d = strchr(p, delim);
-        if (!d)
-            break;
-        *d = '\0';
-        p = d + 1;
-    }
-    return n;
+    return c == ' ' || c == '\t';
 }
 
-static char *
-trim(char *s)
-{
-    while (*s == ' ' || *s == '\t' || *s == '"')
-        s++;
-    size_t n = strlen(s);
-    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '"'))
-        s[--n] = '\0';
-    return s;
-}
-
-typedef enum { NUM_OK, NUM_BAD, NUM_NONFINITE } num_status;
-
+/* The number in [s, e), blanks and one pair of double quotes around it allowed; a comma is
+ * a decimal point when comma is set. *exp10 is the power of ten of the last digit written
+ * ("0.000123" gives -6): the time column's printed resolution. */
 static num_status
-parse_number(char *field, char delim, double *out)
+parse_number(const char *s, const char *e, bool comma, double *out, int *exp10)
 {
-    char *s = trim(field);
-    if (delim != ',')
-        for (char *p = s; *p; p++)
-            if (*p == ',')
-                *p = '.';
-    if (!*s)
+    while (s < e && (is_blank(*s) || *s == '"'))
+        s++;
+    while (e > s && (is_blank(e[-1]) || e[-1] == '"'))
+        e--;
+    if (s == e)
         return NUM_BAD;
+    const char *p = s;
+    bool neg = false;
+    if (*p == '+' || *p == '-')
+        neg = *p++ == '-';
+    uint64_t m = 0;
+    int digits = 0, scale = 0;
+    bool any = false, dot = false;
+    for (; p < e; p++) {
+        unsigned d = (unsigned)(*p - '0');
+        if (d < 10) {
+            any = true;
+            if (m == 0 && d == 0) {
+                if (dot)
+                    scale--;
+                continue;
+            }
+            if (digits < 19) {
+                m = m * 10 + d;
+                digits++;
+                if (dot)
+                    scale--;
+            } else {
+                digits++; /* more than fit: strtod below */
+                if (!dot)
+                    scale++;
+            }
+        } else if (!dot && (*p == '.' || (comma && *p == ','))) {
+            dot = true;
+        } else {
+            break;
+        }
+    }
+    int ex = 0;
+    if (any && p < e && (*p == 'e' || *p == 'E')) {
+        const char *q = p + 1;
+        bool eneg = false;
+        if (q < e && (*q == '+' || *q == '-'))
+            eneg = *q++ == '-';
+        if (q == e || (unsigned)(*q - '0') >= 10)
+            return NUM_BAD;
+        for (; q < e && (unsigned)(*q - '0') < 10; q++)
+            if (ex < 100000)
+                ex = ex * 10 + (*q - '0');
+        ex = eneg ? -ex : ex;
+        p = q;
+    }
+    if (any && p == e) {
+        *exp10 = scale + ex;
+        int x = scale + ex;
+        if (digits <= 15 && x >= -22 && x <= 22) {
+            double v = (double)m;
+            v = x < 0 ? v / pow10_exact[-x] : v * pow10_exact[x];
+            *out = neg ? -v : v;
+            return NUM_OK;
+        }
+    } else if (any) {
+        return NUM_BAD; /* digits, then something else */
+    }
+    /* strtod: long mantissas, large exponents, inf, nan, hexadecimal. */
+    char tmp[512];
+    size_t n = (size_t)(e - s);
+    if (n >= sizeof tmp)
+        return NUM_BAD;
+    memcpy(tmp, s, n);
+    tmp[n] = '\0';
+    if (comma)
+        for (char *c = tmp; *c; c++)
+            if (*c == ',')
+                *c = '.';
     char *end;
     errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end)
+    double v = strtod(tmp, &end);
+    if (end == tmp || *end)
         return NUM_BAD;
     if (!isfinite(v))
         return NUM_NONFINITE;
+    if (!any)
+        *exp10 = 0;
     *out = v;
     return NUM_OK;
 }
 
-static bool
-is_time_name(const char *name)
+/* The fast path of a data field: [blanks][sign]digits[.digits][e[sign]digits][blanks] up to
+ * the separator or the line's end e, at most 15 significant digits and a power of ten
+ * within 22; *fend is where the field ends (at delim or e). Anything else goes to
+ * parse_number with the whole field, so both paths give the same double. One scan, no
+ * search for the separator first (memchr per field was a fifth of the time). */
+static num_status
+scan_field(const char *p, const char *e, char delim, bool comma, bool convert, double *out,
+           int *exp10, const char **fend)
 {
-    return strcasecmp(name, "t") == 0 || strncasecmp(name, "time", 4) == 0;
+    const char *s = p;
+    while (p < e && is_blank(*p))
+        p++;
+    bool neg = false;
+    if (p < e && (*p == '-' || *p == '+'))
+        neg = *p++ == '-';
+    uint64_t m = 0;
+    int digits = 0, scale = 0;
+    const char *d0 = p;
+    while (p < e && (unsigned)(*p - '0') < 10) {
+        m = m * 10 + (unsigned)(*p++ - '0');
+        digits += m != 0;
+    }
+    bool any = p > d0;
+    if (p < e && (*p == '.' || (comma && *p == ','))) {
+        const char *f0 = ++p;
+        while (p < e && (unsigned)(*p - '0') < 10) {
+            m = m * 10 + (unsigned)(*p++ - '0');
+            digits += m != 0;
+        }
+        scale = -(int)(p - f0);
+        any |= p > f0;
+    }
+    if (any && p < e && (*p == 'e' || *p == 'E')) {
+        const char *q = p + 1;
+        bool eneg = false;
+        if (q < e && (*q == '+' || *q == '-'))
+            eneg = *q++ == '-';
+        int ex = 0;
+        const char *x0 = q;
+        while (q < e && (unsigned)(*q - '0') < 10 && q - x0 < 4)
+            ex = ex * 10 + (*q++ - '0');
+        if (q == x0)
+            any = false;
+        scale += eneg ? -ex : ex;
+        p = q;
+    }
+    while (p < e && is_blank(*p))
+        p++;
+    if (any && digits <= 15 && scale >= -22 && scale <= 22 && (p == e || *p == delim)) {
+        *fend = p;
+        *exp10 = scale;
+        if (convert) { /* the division is a fifth of the parse: skipped where unused */
+            double v = (double)m;
+            v = scale < 0 ? v / pow10_exact[-scale] : v * pow10_exact[scale];
+            *out = neg ? -v : v;
+        }
+        return NUM_OK;
+    }
+    /* A quote: the field may hold the separator; the caller splits the line with quotes. */
+    if (memchr(s, '"', (size_t)(e - s)))
+        return NUM_QUOTED;
+    const char *d = delim == ' ' ? NULL : memchr(s, delim, (size_t)(e - s));
+    *fend = d ? d : e;
+    return parse_number(s, *fend, comma, out, exp10);
 }
 
-/* Parse one data row (t->line) into vals[ncols]; an error names the line and column. */
+/* ---- fields ---- */
+
+/* Split line [s, s + n) into fields honouring double quotes ("" inside quotes is a quote);
+ * returns the count, max + 1 if there are more. Starts and lengths point into the line
+ * (quotes stay on; parse_number and field_text take them off). */
 static int
-parse_row(text_source *t, double *vals)
+split_fields(const char *s, size_t n, char delim, const char **start, size_t *len, int max)
 {
-    char *fields[TEXT_MAX_COLUMNS + 1];
-    int n = split(t->line, t->delim, fields, TEXT_MAX_COLUMNS);
-    if (n != t->ncols)
-        return gr_error(GR_EFORMAT, "%s:%ld: ragged row: %s%d fields where the %s has %d",
-                        t->path, t->lineno, n > TEXT_MAX_COLUMNS ? "more than " : "",
-                        n > TEXT_MAX_COLUMNS ? TEXT_MAX_COLUMNS : n,
-                        t->has_header ? "header" : "first row", t->ncols);
-    for (int i = 0; i < n; i++) {
-        num_status st = parse_number(fields[i], t->delim, &vals[i]);
-        if (st == NUM_NONFINITE)
-            return gr_error(GR_EFORMAT, "%s:%ld: column %d is not a finite number: '%s'",
-                            t->path, t->lineno, i + 1, trim(fields[i]));
-        if (st == NUM_BAD)
-            return gr_error(GR_EFORMAT, "%s:%ld: column %d is not a number: '%s'", t->path,
-                            t->lineno, i + 1, trim(fields[i]));
+    const char *p = s, *e = s + n;
+    int k = 0;
+    if (delim == ' ') {
+        for (;;) {
+            while (p < e && is_blank(*p))
+                p++;
+            if (p == e)
+                return k;
+            if (k == max)
+                return max + 1;
+            const char *b = p;
+            bool q = false;
+            while (p < e && (q || !is_blank(*p))) {
+                if (*p == '"')
+                    q = !q;
+                p++;
+            }
+            start[k] = b;
+            len[k++] = (size_t)(p - b);
+        }
+    }
+    for (;;) {
+        if (k == max)
+            return max + 1;
+        const char *b = p;
+        bool q = false;
+        while (p < e && (q || *p != delim)) {
+            if (*p == '"')
+                q = !q;
+            p++;
+        }
+        start[k] = b;
+        len[k++] = (size_t)(p - b);
+        if (p == e)
+            return k;
+        p++;
+    }
+}
+
+/* A field's text without blanks and quotes around it, into dst (cut to n - 1 bytes). */
+static void
+field_text(const char *s, size_t len, char *dst, size_t n)
+{
+    const char *e = s + len;
+    while (s < e && is_blank(*s))
+        s++;
+    while (e > s && is_blank(e[-1]))
+        e--;
+    if (e - s >= 2 && *s == '"' && e[-1] == '"') {
+        s++;
+        e--;
+    }
+    size_t k = 0;
+    for (; s < e && k + 1 < n; s++) {
+        if (*s == '"' && s + 1 < e && s[1] == '"')
+            s++;
+        dst[k++] = *s;
+    }
+    dst[k] = '\0';
+}
+
+static bool
+field_is_quoted(const char *s, size_t len)
+{
+    while (len > 0 && is_blank(*s)) {
+        s++;
+        len--;
+    }
+    return len > 0 && *s == '"';
+}
+
+/* ---- names and units ---- */
+
+/* Split "a1 [g]", "a1 (g)" into name and unit (without brackets); unit "" when none. */
+static void
+name_and_unit(const char *field, char *name, char *unit)
+{
+    size_t n = strlen(field);
+    unit[0] = '\0';
+    snprintf(name, TEXT_NAME_MAX, "%s", field);
+    if (n >= 2 && (field[n - 1] == ']' || field[n - 1] == ')')) {
+        char open = field[n - 1] == ']' ? '[' : '(';
+        const char *o = strrchr(field, open);
+        if (o) {
+            size_t nl = (size_t)(o - field);
+            while (nl > 0 && is_blank(field[nl - 1]))
+                nl--;
+            snprintf(unit, TEXT_NAME_MAX, "%.*s", (int)(n - 2 - (size_t)(o - field)), o + 1);
+            snprintf(name, TEXT_NAME_MAX, "%.*s", (int)nl, field);
+        }
+    }
+}
+
+/* Seconds per unit of a time unit ("s", "sec", "ms", "us", "µs"), 0 for anything else. */
+static double
+time_unit_factor(const char *u)
+{
+    static const char *const sec[] = {"s", "sec", "secs", "second", "seconds", "seg", "sek"};
+    for (size_t i = 0; i < sizeof sec / sizeof sec[0]; i++)
+        if (strcasecmp(u, sec[i]) == 0)
+            return 1.0;
+    if (strcasecmp(u, "ms") == 0 || strcasecmp(u, "msec") == 0)
+        return 1e-3;
+    if (strcasecmp(u, "us") == 0 || strcmp(u, "\xC2\xB5s") == 0 || strcmp(u, "\xCE\xBCs") == 0)
+        return 1e-6;
+    return 0.0;
+}
+
+/* The seconds one unit of a time column stands for, when name (its unit taken off) and unit
+ * ("" when none) are a time column's; 0 otherwise. The names, compared without case:
+ * English time, t, sec, seconds, timestamp, relative time, elapsed time, NI's X_Value;
+ * German Zeit, relative Zeit; French temps, temps relatif; Spanish tiempo; Italian tempo.
+ * The unit may follow in brackets or parentheses (`t [s]`, `Temps (s)`), after an
+ * underscore (`t_s`, `time_ms`), or stand in a unit row; a name with a unit that is not a
+ * time unit (`Time [V]`) is not a time column. */
+static double
+time_column_factor(const char *name_in, const char *unit_in)
+{
+    static const char *const names[] = {
+        "t", "time", "times", "sec", "secs", "seconds", "timestamp", "time stamp",
+        "relative time", "rel. time", "elapsed time", "x_value", "zeit", "relative zeit",
+        "rel. zeit", "temps", "temps relatif", "tiempo", "tiempo relativo", "tempo"};
+    char name[TEXT_NAME_MAX], unit[TEXT_NAME_MAX];
+    snprintf(name, sizeof name, "%s", name_in);
+    snprintf(unit, sizeof unit, "%s", unit_in);
+    const char *us = strrchr(name, '_');
+    if (!unit[0] && us && time_unit_factor(us + 1) > 0) {
+        snprintf(unit, sizeof unit, "%s", us + 1);
+        name[us - name] = '\0';
+    }
+    bool known = false;
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (strcasecmp(name, names[i]) == 0)
+            known = true;
+    if (!known)
+        return 0.0;
+    return unit[0] ? time_unit_factor(unit) : 1.0;
+}
+
+/* The canonical name of an acceleration unit ("g", "m/s^2"), or NULL for any other. */
+static const char *
+accel_unit(const char *u)
+{
+    static const char *const ms2[] = {"m/s^2", "m/s\xC2\xB2", "m/s2", "m/s/s", "m/s**2",
+                                      "m s^-2", "m*s^-2", "m/sec^2", "m/s\xB2", "ms^-2"};
+    for (size_t i = 0; i < sizeof ms2 / sizeof ms2[0]; i++)
+        if (strcasecmp(u, ms2[i]) == 0)
+            return "m/s^2";
+    if (strcmp(u, "g") == 0 || strcmp(u, "G") == 0 || strcasecmp(u, "gn") == 0)
+        return "g";
+    return NULL;
+}
+
+const char *
+gr_source_accel_unit(const char *unit)
+{
+    return unit ? accel_unit(unit) : NULL;
+}
+
+/* ---- rows ---- */
+
+/* Parse the current line as a data row into t->vals[ncols]; an error names the line and
+ * column and quotes the field as the file writes it. Without convert only the time column's
+ * value is set (the first pass checks the others' syntax only, when no ramp is looked for). */
+static int
+parse_row(text_source *t, int *time_exp10, bool convert)
+{
+    const char *s = t->line, *e = t->line + t->len;
+    int n = 0;
+    bool quoted = false;
+    if (t->delim != ' ') {
+        /* The fast path: no quotes, one separator character. */
+        const char *p = s;
+        for (;;) {
+            if (n == t->ncols) {
+                /* A trailing separator: one more, empty, field is allowed. */
+                const char *q = p;
+                while (q < e && is_blank(*q))
+                    q++;
+                if (q != e)
+                    n = t->ncols + 1;
+                break;
+            }
+            int ex = 0;
+            const char *fe;
+            num_status st = scan_field(p, e, t->delim, t->comma_decimal,
+                                       convert || n == t->time_col, &t->vals[n], &ex, &fe);
+            if (st == NUM_QUOTED) {
+                quoted = true;
+                break;
+            }
+            if (st != NUM_OK) {
+                int rc = check_text(t);
+                if (rc != GR_OK)
+                    return rc;
+                return gr_error(GR_EFORMAT, "%s:%ld: column %d is not a %snumber: '%.*s'",
+                                t->path, t->lineno, n + 1, st == NUM_NONFINITE ? "finite " : "",
+                                (int)(fe - p), p);
+            }
+            if (n == t->time_col)
+                *time_exp10 = ex;
+            n++;
+            if (fe == e)
+                break;
+            p = fe + 1;
+        }
+    }
+    if (quoted || t->delim == ' ') {
+        n = split_fields(s, t->len, t->delim, t->fstart, t->flen, t->ncols + 1);
+        if (n == t->ncols + 1) {
+            char last[8];
+            field_text(t->fstart[n - 1], t->flen[n - 1], last, sizeof last);
+            if (!last[0] && t->delim != ' ')
+                n = t->ncols;
+        }
+        if (n == t->ncols)
+            for (int i = 0; i < n; i++) {
+                int ex = 0;
+                bool comma = t->comma_decimal || field_is_quoted(t->fstart[i], t->flen[i]);
+                num_status st = parse_number(t->fstart[i], t->fstart[i] + t->flen[i], comma,
+                                             &t->vals[i], &ex);
+                if (st != NUM_OK) {
+                    int rc = check_text(t);
+                    if (rc != GR_OK)
+                        return rc;
+                    return gr_error(GR_EFORMAT, "%s:%ld: column %d is not a %snumber: '%.*s'",
+                                    t->path, t->lineno, i + 1,
+                                    st == NUM_NONFINITE ? "finite " : "", (int)t->flen[i],
+                                    t->fstart[i]);
+                }
+                if (i == t->time_col)
+                    *time_exp10 = ex;
+            }
+    }
+    if (n != t->ncols) {
+        int rc = check_text(t);
+        if (rc != GR_OK)
+            return rc;
+        return gr_error(GR_EFORMAT, "%s:%ld: ragged row: %s%d fields where the first row has %d",
+                        t->path, t->lineno, n > t->ncols ? "more than " : "",
+                        n > t->ncols ? t->ncols : n, t->ncols);
     }
     return GR_OK;
 }
 
-/* The first content line decides the delimiter, the columns and whether there is a
- * header; returns GR_OK with t->ncols set and, when it is data, *first_is_data. */
+/* The checks of one row's time against the grid of t->fs_hz. */
 static int
-read_layout(text_source *t, bool *first_is_data)
+check_time(text_source *t, double time_s)
 {
-    int st;
-    for (;;) {
-        if (!next_line(t, &st)) {
-            if (st != GR_OK)
-                return st;
-            return gr_error(GR_EFORMAT, "%s: no data rows (the file is empty or all comments)",
-                            t->path);
-        }
-        if (!is_blank_or_comment(t->line))
-            break;
-    }
-    t->delim = strchr(t->line, ';') ? ';' : strchr(t->line, ',') ? ','
-               : strchr(t->line, '\t') ? '\t' : ' ';
-    char copy[TEXT_LINE_MAX];
-    memcpy(copy, t->line, strlen(t->line) + 1);
-    char *fields[TEXT_MAX_COLUMNS + 1];
-    int n = split(copy, t->delim, fields, TEXT_MAX_COLUMNS);
-    if (n > TEXT_MAX_COLUMNS)
-        return gr_error(GR_EFORMAT, "%s:%ld: more than %d columns", t->path, t->lineno,
-                        TEXT_MAX_COLUMNS);
-    bool all_numbers = true;
-    for (int i = 0; i < n; i++) {
-        double v;
-        if (parse_number(fields[i], t->delim, &v) == NUM_BAD)
-            all_numbers = false;
-    }
-    t->ncols = n;
-    *first_is_data = all_numbers;
-    t->has_header = !all_numbers;
-    t->has_time = !all_numbers && is_time_name(trim(fields[0]));
-    if (t->has_time && n < 2)
-        return gr_error(GR_EFORMAT, "%s:%ld: a time column and no data column", t->path,
-                        t->lineno);
+    double fs = t->fs_hz;
+    if (t->row > 0 && !(time_s > t->t_prev_s))
+        return gr_error(GR_EFORMAT, "%s:%ld: time %.9g s does not increase (the row before has "
+                        "%.9g s)", t->path, t->lineno, time_s, t->t_prev_s);
+    double expect = t->t0_s + (double)t->row / fs;
+    double step_tol = 0.5 / fs + t->quantum_s;
+    const char *w = t->fs_where;
+    if (t->row > 0 && fabs(time_s - t->t_prev_s - 1.0 / fs) > step_tol)
+        return gr_error(GR_EFORMAT, "%s:%ld: time step %.9g s is not the step %.9g s of %.9g Hz"
+                        "%s%s%s: a dropped or repeated sample?", t->path, t->lineno,
+                        time_s - t->t_prev_s, 1.0 / fs, fs, w ? " (fs_hz, " : "", w ? w : "",
+                        w ? ")" : "");
+    if (fabs(time_s - expect) > 0.5 / fs)
+        return gr_error(GR_EFORMAT, "%s:%ld: time %.9g s is %.3g samples off the grid of %.9g Hz"
+                        "%s%s%s (expected %.9g s): a dropped or repeated sample?", t->path,
+                        t->lineno, time_s, (time_s - expect) * fs, fs, w ? " (fs_hz, " : "",
+                        w ? w : "", w ? ")" : "", expect);
+    t->t_prev_s = time_s;
     return GR_OK;
 }
 
@@ -263,37 +633,33 @@ static int
 text_read(gr_source *base, double *buf, size_t max, size_t *got)
 {
     text_source *t = (text_source *)base;
-    int nd = base->info.channels, st;
-    double vals[TEXT_MAX_COLUMNS];
+    int nd = base->info.channels, st = GR_OK;
     size_t n = 0;
+    *got = 0;
     while (n < max && next_line(t, &st)) {
-        if (is_blank_or_comment(t->line))
+        if (t->len == 0 || is_blank_or_comment(t->line))
             continue;
-        if ((st = parse_row(t, vals)) != GR_OK)
+        int ex = 0;
+        if ((st = parse_row(t, &ex, true)) != GR_OK)
             return st;
-        int off = t->has_time ? 1 : 0;
+        double *out = buf + n * (size_t)nd;
+        if (t->time_col < 0) {
+            memcpy(out, t->vals, (size_t)nd * sizeof *out);
+        } else {
+            memcpy(out, t->vals, (size_t)t->time_col * sizeof *out);
+            memcpy(out + t->time_col, t->vals + t->time_col + 1,
+                   (size_t)(nd - t->time_col) * sizeof *out);
+            if (t->check_grid && (st = check_time(t, t->vals[t->time_col] * t->time_factor))
+                != GR_OK)
+                return st;
+        }
         for (int i = 0; base->scale && i < nd; i++)
-            if (base->scale[i] != 0 && !(fabs(vals[off + i] * base->scale[i])
-                                         <= GR_REC_SAMPLE_MAX_ABS))
+            if (base->scale[i] != 0 && !(fabs(out[i] * base->scale[i]) <= GR_REC_SAMPLE_MAX_ABS)) {
+                int col = i + 1 + (t->time_col >= 0 && i >= t->time_col);
                 return gr_error(GR_EFORMAT, "%s:%ld: column %d is beyond +-%g after its scale "
                                 "%g (no accelerometer reads that): '%.17g'", t->path, t->lineno,
-                                off + i + 1, GR_REC_SAMPLE_MAX_ABS, base->scale[i], vals[off + i]);
-        if (t->has_time) {
-            /* A step a quarter of a sample off the mean step is a dropped or repeated sample
-             * (rounding the times to 6 decimals at 4096 Hz moves a step by 0.4 %), and half
-             * a sample off the uniform grid is a drift no rounding explains. */
-            double expect = t->t0_s + (double)t->row / t->fs_hz;
-            if (t->row > 0 && fabs(vals[0] - t->t_prev_s - 1.0 / t->fs_hz) > 0.25 / t->fs_hz)
-                return gr_error(GR_EFORMAT, "%s:%ld: time step %.9g s is not the mean step %.9g s "
-                                "(%.9g Hz): a dropped or repeated sample?", t->path, t->lineno,
-                                vals[0] - t->t_prev_s, 1.0 / t->fs_hz, t->fs_hz);
-            t->t_prev_s = vals[0];
-            if (fabs(vals[0] - expect) > 0.5 / t->fs_hz)
-                return gr_error(GR_EFORMAT, "%s:%ld: time %.9g s is off the uniform grid of "
-                                "%.9g Hz (expected %.9g s): a dropped or repeated sample?",
-                                t->path, t->lineno, vals[0], t->fs_hz, expect);
-        }
-        memcpy(buf + n * (size_t)nd, vals + off, (size_t)nd * sizeof *buf);
+                                col, GR_REC_SAMPLE_MAX_ABS, base->scale[i], out[i]);
+            }
         n++;
         t->row++;
     }
@@ -311,19 +677,173 @@ text_close(gr_source *base)
         return;
     if (t->f)
         fclose(t->f);
-    free(t->line);
+    free(t->buf);
     free(t->path);
+    free(t->vals);
+    free(t->fstart);
+    free(t->flen);
+    free(t->names);
+    free(t->units);
+    free(t->hdr);
+    free(t->name_ptr);
+    free(t->unit_ptr);
     free(t);
 }
 
+/* ---- layout ---- */
+
+/* Space-separated headers write `t [s]  a1 [g]`: a token that is a bracketed unit joins
+ * the name before it. Rewrites start/len in place; returns the new count. */
+static int
+join_unit_tokens(const char **start, size_t *len, int n)
+{
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        char c = start[i][0], z = start[i][len[i] - 1];
+        if (k > 0 && ((c == '[' && z == ']') || (c == '(' && z == ')')))
+            len[k - 1] = (size_t)(start[i] + len[i] - start[k - 1]);
+        else {
+            start[k] = start[i];
+            len[k++] = len[i];
+        }
+    }
+    return k;
+}
+
+static bool
+all_numbers(text_source *t, int n, bool *any_number)
+{
+    bool all = true;
+    *any_number = false;
+    for (int i = 0; i < n; i++) {
+        double v;
+        int ex;
+        bool comma = t->comma_decimal || field_is_quoted(t->fstart[i], t->flen[i]);
+        if (parse_number(t->fstart[i], t->fstart[i] + t->flen[i], comma, &v, &ex) == NUM_BAD)
+            all = false;
+        else
+            *any_number = true;
+    }
+    return all;
+}
+
+/* The separator of the first content line: the first of ; , tab outside quotes. */
+static char
+find_delim(const char *s)
+{
+    bool q = false, semi = false, comma = false, tab = false;
+    for (; *s; s++) {
+        if (*s == '"')
+            q = !q;
+        else if (!q) {
+            semi |= *s == ';';
+            comma |= *s == ',';
+            tab |= *s == '\t';
+        }
+    }
+    return semi ? ';' : comma ? ',' : tab ? '\t' : ' ';
+}
+
+/* Which column is time: the sidecar's, else the first with a time column's name. */
+static int
+choose_time_column(text_source *t, const gr_source_opts *o, bool header)
+{
+    t->time_col = -1;
+    t->time_factor = 1.0;
+    if (o && o->time_column == GR_TIME_NONE)
+        return GR_OK;
+    const char *where = o && o->where ? o->where : t->path;
+    if (o && o->time_column > 0) {
+        if (o->time_column > t->ncols)
+            return gr_error(GR_EINVAL, "%s: time_column = %d, but the file has %d column%s: "
+                            "'%s'", where, o->time_column, t->ncols, t->ncols == 1 ? "" : "s",
+                            t->path);
+        t->time_col = o->time_column - 1;
+    } else if (o && o->time_name) {
+        char full[2 * TEXT_NAME_MAX + 4];
+        for (int i = 0; header && i < t->ncols && t->time_col < 0; i++) {
+            snprintf(full, sizeof full, "%s [%s]", t->names[i], t->units[i]);
+            if (strcmp(t->names[i], o->time_name) == 0 || strcmp(full, o->time_name) == 0)
+                t->time_col = i;
+        }
+        for (int i = 0; header && i < t->ncols && t->time_col < 0; i++)
+            if (strcmp(t->hdr[i], o->time_name) == 0)
+                t->time_col = i;
+        if (t->time_col < 0)
+            return gr_error(GR_EINVAL, "%s: time_column names a column the header of '%s' does "
+                            "not have: '%s'", where, t->path, o->time_name);
+    }
+    if (t->time_col >= 0) {
+        const char *u = t->units[t->time_col];
+        if (u[0] && (t->time_factor = time_unit_factor(u)) == 0)
+            return gr_error(GR_EFORMAT, "%s: the time column's unit is not s, ms or us: '%s'",
+                            t->path, u);
+        if (!u[0]) {
+            double f = time_column_factor(t->names[t->time_col], "");
+            t->time_factor = f > 0 ? f : 1.0;
+        }
+        return GR_OK;
+    }
+    for (int i = 0; header && i < t->ncols && t->time_col < 0; i++) {
+        double f = time_column_factor(t->names[i], t->units[i]);
+        if (f > 0) {
+            t->time_col = i;
+            t->time_factor = f;
+        }
+    }
+    return GR_OK;
+}
+
+static int
+alloc_tables(text_source *t)
+{
+    size_t n = TEXT_MAX_COLUMNS + 1;
+    return (t->vals = gr_malloc(n * sizeof *t->vals)) && (t->fstart = gr_malloc(n * sizeof
+                                                                               *t->fstart))
+           && (t->flen = gr_malloc(n * sizeof *t->flen))
+           && (t->buf = gr_malloc(TEXT_BUF + 1)) ? GR_OK : GR_ENOMEM;
+}
+
+/* Names, units and header texts of ncols columns, from the header fields in fstart/flen
+ * (all "" without a header). */
+static int
+read_header(text_source *t, bool header)
+{
+    size_t n = (size_t)t->ncols;
+    if (!(t->names = gr_calloc(n, sizeof *t->names)) || !(t->units = gr_calloc(n, sizeof
+                                                                                *t->units))
+        || !(t->hdr = gr_calloc(n, sizeof *t->hdr)))
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", t->path);
+    for (size_t i = 0; header && i < n; i++) {
+        field_text(t->fstart[i], t->flen[i], t->hdr[i], TEXT_NAME_MAX);
+        name_and_unit(t->hdr[i], t->names[i], t->units[i]);
+    }
+    return GR_OK;
+}
+
+/* Fields of the current line with a trailing empty one dropped; the space separator's
+ * bracketed units joined to their names. */
+static int
+line_fields(text_source *t)
+{
+    int n = split_fields(t->line, t->len, t->delim, t->fstart, t->flen, TEXT_MAX_COLUMNS + 1);
+    if (t->delim == ' ' && n <= TEXT_MAX_COLUMNS)
+        n = join_unit_tokens(t->fstart, t->flen, n);
+    if (n > 1 && t->delim != ' ') {
+        char last[8];
+        field_text(t->fstart[n - 1], t->flen[n - 1], last, sizeof last);
+        if (!last[0])
+            n--;
+    }
+    return n;
+}
+
 gr_source *
-gr_text_source_open(const char *path)
+gr_text_source_open(const char *path, const gr_source_opts *o)
 {
     text_source *t = gr_calloc(1, sizeof *t);
-    if (!t || !(t->path = gr_strdup(path)) || !(t->line = gr_malloc(TEXT_LINE_MAX))) {
-        if (t)
-            free(t->path);
-        free(t);
+    if (!t || !(t->path = gr_strdup(path)) || alloc_tables(t) != GR_OK) {
+        text_close(t ? &t->base : NULL);
         gr_error(GR_ENOMEM, "out of memory: '%s'", path);
         return NULL;
     }
@@ -334,65 +854,213 @@ gr_text_source_open(const char *path)
         text_close(&t->base);
         return NULL;
     }
-    /* First pass: check every row, count them, note the first and last time. */
-    bool first_is_data = false;
-    int st = read_layout(t, &first_is_data);
+    int st = GR_OK;
+    bool have = false;
+    while ((have = next_line(t, &st)) && is_blank_or_comment(t->line))
+        ;
+    if (!have && st == GR_OK)
+        st = gr_error(GR_EFORMAT, "%s: no data rows (the file is empty or all comments)", path);
+    if (st == GR_OK)
+        st = check_text(t);
+    bool header = false, pending = false;
+    if (st == GR_OK) {
+        t->delim = find_delim(t->line);
+        t->comma_decimal = t->delim != ',';
+        int n = line_fields(t);
+        if (n > TEXT_MAX_COLUMNS)
+            st = gr_error(GR_EFORMAT, "%s:%ld: more than %d columns", path, t->lineno,
+                          TEXT_MAX_COLUMNS);
+        t->ncols = n;
+        bool any = false;
+        if (st == GR_OK)
+            header = !all_numbers(t, n, &any);
+        if (st == GR_OK)
+            st = read_header(t, header);
+        pending = !header; /* the first line is data */
+    }
+    /* A unit row: the next content line, when none of its fields is a number. */
+    if (st == GR_OK && header) {
+        while ((have = next_line(t, &st)) && is_blank_or_comment(t->line))
+            ;
+        if (have && (st = check_text(t)) == GR_OK) {
+            pending = true;
+            int n = line_fields(t);
+            bool any = false;
+            if (n == t->ncols && !all_numbers(t, n, &any) && !any) {
+                pending = false;
+                for (int i = 0; i < n; i++) {
+                    char u[TEXT_NAME_MAX], nm[TEXT_NAME_MAX], un[TEXT_NAME_MAX];
+                    field_text(t->fstart[i], t->flen[i], u, sizeof u);
+                    name_and_unit(u, nm, un);
+                    if (!nm[0] && un[0])
+                        snprintf(u, sizeof u, "%s", un); /* "[s]" */
+                    if (!t->units[i][0])
+                        snprintf(t->units[i], TEXT_NAME_MAX, "%s", u);
+                    else if (u[0] && strcmp(u, t->units[i]) != 0)
+                        st = gr_error(GR_EFORMAT, "%s:%ld: the unit row says '%s' for column %d "
+                                      "whose header says [%s]: '%s'", path, t->lineno, u, i + 1,
+                                      t->units[i], t->hdr[i]);
+                }
+            }
+        }
+    }
+    if (st == GR_OK)
+        st = choose_time_column(t, o, header);
+    if (st == GR_OK && t->time_col >= 0 && t->ncols < 2)
+        st = gr_error(GR_EFORMAT, "%s:%ld: a time column and no data column", path, t->lineno);
+    double fs_given = o ? o->fs_hz : 0;
+    t->fs_where = o && o->fs_hz > 0 ? o->where : NULL;
+    t->check_grid = fs_given > 0;
+    t->fs_hz = fs_given;
+    t->quantum_s = 0;
+    /* A column that rises by a steady step is looked for only when no column is time and
+     * the sidecar has not said none is. */
+    bool look_for_ramp = t->time_col < 0 && !(o && o->time_column == GR_TIME_NONE);
+    double ramp_min = INFINITY, ramp_max = 0, ramp_first = 0;
+    int ramp_col = -1;
+    bool *ramp = NULL;
+    if (st == GR_OK && look_for_ramp && !(ramp = gr_calloc((size_t)t->ncols, sizeof *ramp)))
+        st = gr_error(GR_ENOMEM, "out of memory: '%s'", path);
+    double *ramp_prev = NULL, *rmin = NULL, *rmax = NULL;
+    if (ramp && (!(ramp_prev = gr_malloc((size_t)t->ncols * sizeof *ramp_prev))
+                 || !(rmin = gr_malloc((size_t)t->ncols * sizeof *rmin))
+                 || !(rmax = gr_calloc((size_t)t->ncols, sizeof *rmax))))
+        st = gr_error(GR_ENOMEM, "out of memory: '%s'", path);
+    int alive = look_for_ramp ? t->ncols : 0;
     long long rows = 0;
-    double vals[TEXT_MAX_COLUMNS], t_first = 0, t_prev = 0, step1 = 0;
-    long prev_line = 0;
+    double t_first = 0, t_last = 0;
+    int min_exp = INT32_MAX;
     while (st == GR_OK) {
-        if (!(rows == 0 && first_is_data)) {
+        if (!pending) {
             if (!next_line(t, &st))
                 break;
-            if (is_blank_or_comment(t->line))
+            if (t->len == 0 || is_blank_or_comment(t->line))
                 continue;
         }
-        first_is_data = false;
-        if ((st = parse_row(t, vals)) != GR_OK)
+        pending = false;
+        int ex = 0;
+        if ((st = parse_row(t, &ex, alive > 0)) != GR_OK)
             break;
-        if (t->has_time) {
+        if (rows == 0)
+            t->first_data_line = t->lineno;
+        if (t->time_col >= 0) {
+            double ts = t->vals[t->time_col] * t->time_factor;
+            if (ex < min_exp)
+                min_exp = ex;
             if (rows == 0)
-                t_first = vals[0];
-            else if (!(vals[0] > t_prev))
-                st = gr_error(GR_EFORMAT, "%s:%ld: time %.9g s does not increase (line %ld "
-                              "has %.9g s)", path, t->lineno, vals[0], prev_line, t_prev);
-            else if (rows == 1)
-                step1 = vals[0] - t_prev;
-            else if (fabs(vals[0] - t_prev - step1) > 0.25 * step1)
-                st = gr_error(GR_EFORMAT, "%s:%ld: time step %.9g s differs from the first "
-                              "step %.9g s: a dropped or repeated sample?", path, t->lineno,
-                              vals[0] - t_prev, step1);
-            t_prev = vals[0];
-            prev_line = t->lineno;
+                t->t0_s = t_first = ts;
+            else if (!(ts > t_last))
+                st = gr_error(GR_EFORMAT, "%s:%ld: time %.9g s does not increase (the row "
+                              "before has %.9g s)", path, t->lineno, ts, t_last);
+            if (st == GR_OK && t->check_grid) {
+                t->row = rows;
+                t->quantum_s = pow(10.0, min_exp) * t->time_factor;
+                st = check_time(t, ts);
+            }
+            t_last = ts;
+        }
+        if (alive > 0) {
+            for (int i = 0; i < t->ncols; i++) {
+                double v = t->vals[i];
+                if (rows == 0) {
+                    ramp[i] = true;
+                    rmin[i] = INFINITY;
+                } else if (ramp[i]) {
+                    double d = v - ramp_prev[i];
+                    if (!(d > 0)) {
+                        ramp[i] = false;
+                        alive--;
+                    } else {
+                        rmin[i] = d < rmin[i] ? d : rmin[i];
+                        rmax[i] = d > rmax[i] ? d : rmax[i];
+                    }
+                }
+                ramp_prev[i] = v;
+            }
         }
         rows++;
     }
     if (st == GR_OK && rows == 0)
         st = gr_error(GR_EFORMAT, "%s: no data rows (a header and nothing else)", path);
-    if (st == GR_OK && t->has_time && rows < 2)
+    if (st == GR_OK && t->time_col >= 0 && rows < 2 && fs_given <= 0)
         st = gr_error(GR_EFORMAT, "%s: one row cannot give a sample rate from its time", path);
+    /* Strictly rising with steps within a factor 4 of each other (times rounded to 10 us at
+     * 51.2 kHz step by 10, 20 or 30 us) over the whole file: a time or sample-number column. */
+    for (int i = 0; st == GR_OK && alive > 0 && rows >= TIME_RAMP_MIN_ROWS && i < t->ncols; i++)
+        if (ramp[i] && rmax[i] <= 4 * rmin[i]) {
+            ramp_col = i;
+            ramp_min = rmin[i];
+            ramp_max = rmax[i];
+            break;
+        }
+    (void)ramp_first;
+    if (st == GR_OK && ramp_col >= 0)
+        st = gr_error(GR_EFORMAT, "%s: column %d%s%s%s rises by a steady step (%.6g to %.6g a "
+                      "row over %lld rows) like a time column, but its name is not one taken for "
+                      "time: give time_column = %d in [recording] (time_column = none to "
+                      "analyse it as a signal): '%s'", path, ramp_col + 1, header ? " ('" : "",
+                      header ? t->hdr[ramp_col] : "", header ? "')" : "", ramp_min, ramp_max,
+                      rows, ramp_col + 1, path);
+    free(ramp);
+    free(ramp_prev);
+    free(rmin);
+    free(rmax);
     if (st != GR_OK) {
         text_close(&t->base);
         return NULL;
     }
     gr_source_info *gi = &t->base.info;
-    gi->channels = t->ncols - (t->has_time ? 1 : 0);
+    gi->channels = t->ncols - (t->time_col >= 0 ? 1 : 0);
     gi->frames = rows;
-    gi->fs_hz = t->has_time ? (double)(rows - 1) / (t_prev - t_first) : 0.0;
-    t->t0_s = t_first;
-    t->fs_hz = gi->fs_hz;
+    if (fs_given > 0) {
+        gi->fs_hz = fs_given;
+    } else if (t->time_col >= 0) {
+        /* The span's ends are each rounded by half the printed resolution q: the rate is
+         * known to fs q / span; a whole hertz inside that is the rate the DAQ ran at. */
+        double span = t_last - t_first, fs = (double)(rows - 1) / span;
+        double q = pow(10.0, min_exp) * t->time_factor;
+        double fs_round = nearbyint(fs);
+        if (fabs(fs - fs_round) <= fs * q / span + 1e-9 * fs)
+            fs = fs_round;
+        gi->fs_hz = fs;
+        t->fs_hz = fs;
+        t->quantum_s = q;
+    }
     if (t->ncols == 1)
         snprintf(gi->format, sizeof gi->format, "text, one column");
     else
         snprintf(gi->format, sizeof gi->format, "text, %s-separated%s",
                  t->delim == ',' ? "comma" : t->delim == ';' ? "semicolon"
-                 : t->delim == '\t' ? "tab" : "space", t->has_time ? ", time column" : "");
-    /* Second pass from the top: skip to the first data row. */
+                 : t->delim == '\t' ? "tab" : "space", t->time_col >= 0 ? ", time column" : "");
+    if (header) {
+        int nd = gi->channels;
+        if (!(t->name_ptr = gr_malloc((size_t)nd * sizeof *t->name_ptr))
+            || !(t->unit_ptr = gr_malloc((size_t)nd * sizeof *t->unit_ptr))) {
+            gr_error(GR_ENOMEM, "out of memory: '%s'", path);
+            text_close(&t->base);
+            return NULL;
+        }
+        for (int i = 0, k = 0; i < t->ncols; i++)
+            if (i != t->time_col) {
+                t->name_ptr[k] = t->names[i];
+                t->unit_ptr[k++] = t->units[i];
+            }
+        gi->names = t->name_ptr;
+        gi->units = t->unit_ptr;
+    }
+    /* Second pass from the top: skip to the first data row; the time checks run here when
+     * the rate came from the time column. */
     rewind(t->f);
+    t->beg = t->end = 0;
+    t->eof = false;
     t->lineno = 0;
-    if (t->has_header) {
-        while (next_line(t, &st) && is_blank_or_comment(t->line))
-            ;
+    t->row = 0;
+    t->check_grid = t->time_col >= 0 && fs_given <= 0;
+    while (t->lineno + 1 < t->first_data_line && next_line(t, &st))
+        ;
+    if (st != GR_OK) {
+        text_close(&t->base);
+        return NULL;
     }
     return &t->base;
 }

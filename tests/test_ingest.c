@@ -1,0 +1,488 @@
+/* tests/test_ingest.c: recordings as rig software exports them (text dialects, and the
+ * known-answer tones through every reader).
+ *
+ * References, none of them this code's output:
+ * - the fixtures of tests/data/text/ hold t = i / 1000 s, a1 = round(sin(0.7 i), 6) and
+ *   a2 = (i % 4) / 4 - 1/2 (make_fixtures.py there), recomputed here from the formula;
+ * - the known-answer tones: 0.7 at 374.93 Hz and 1.1 at 749.86 Hz, off the 0.5 Hz lines
+ *   (pinion 32 teeth at 703 rpm: mesh 374.93 Hz), read within 1 %; a reader that delivers
+ *   the same doubles as the float WAV must give the very same digits;
+ * - rates: a time column rounded to 6 decimals at 25.6 kHz, or to 10 us at 51.2 kHz, is
+ *   within 0.3 sample of the exact grid, by construction.
+ */
+#include "testutil.h"
+#include "sigutil.h"
+
+#include "gearrig/analysis.h"
+#include "gearrig/error.h"
+#include "gearrig/recording.h"
+
+#include <limits.h>
+#include <math.h>
+
+static void
+write_sidecar(const char *path, const char *file, const char *extra, const char *channels)
+{
+    char buf[8192];
+    snprintf(buf, sizeof buf,
+             "[recording]\nfile = %s\nprovenance = synthetic\nsource = tests/test_ingest.c\n"
+             "pinion_teeth = 32\nspeed_rpm = 703\n%s\n%s", file, extra, channels);
+    tu_write(path, buf);
+}
+
+static const char two_g[] =
+    "[channel.1]\nname = a1\nlocation = base\ndirection = y\nunit = g\nscale = 1\n"
+    "[channel.2]\nname = a2\nlocation = base\ndirection = x\nunit = g\nscale = 1\n";
+static const char two_ms2[] =
+    "[channel.1]\nname = a1\nlocation = base\ndirection = y\nunit = m/s^2\nscale = 1\n"
+    "[channel.2]\nname = a2\nlocation = base\ndirection = x\nunit = m/s^2\nscale = 1\n";
+static const char one_ms2[] =
+    "[channel.1]\nname = a1\nlocation = base\ndirection = y\nunit = m/s^2\nscale = 1\n";
+
+static double *
+read_all(const char *ini, gr_recording *rec)
+{
+    if (gr_recording_open(ini, rec) != GR_OK)
+        fail_msg("%s", gr_errmsg());
+    gr_rec_reader *r = gr_rec_reader_open(rec);
+    if (!r)
+        fail_msg("%s", gr_errmsg());
+    double *x = malloc(((size_t)rec->frames + 1) * rec->nch * sizeof *x);
+    assert_non_null(x);
+    size_t got = 0, total = 0;
+    do {
+        if (gr_rec_reader_read(r, x + total * rec->nch, (size_t)rec->frames - total + 1, &got)
+            != GR_OK)
+            fail_msg("%s", gr_errmsg());
+        total += got;
+    } while (got > 0);
+    assert_int_equal(total, rec->frames);
+    gr_rec_reader_close(r);
+    return x;
+}
+
+/* gr_recording_open (and reading) refuses, with each needle in the message. */
+static void
+refused(const char *ini, const char *needle1, const char *needle2)
+{
+    gr_recording rec;
+    gr_error_clear();
+    int rc = gr_recording_open(ini, &rec);
+    if (rc == GR_OK) {
+        gr_rec_reader *r = gr_rec_reader_open(&rec);
+        double buf[8192];
+        size_t got = 1;
+        while (r && rc == GR_OK && got > 0)
+            rc = gr_rec_reader_read(r, buf, 8192 / rec.nch, &got);
+        gr_rec_reader_close(r);
+        if (!r)
+            rc = GR_EIO;
+    }
+    if (rc == GR_OK)
+        fail_msg("accepted %s", ini);
+    tu_assert_contains(gr_errmsg(), needle1);
+    if (needle2)
+        tu_assert_contains(gr_errmsg(), needle2);
+}
+
+static const char *
+fixture(const char *name)
+{
+    static char buf[4][PATH_MAX];
+    static int k;
+    char cwd[PATH_MAX - 300];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    char *b = buf[k++ % 4];
+    snprintf(b, PATH_MAX, "%s/tests/data/text/%s", cwd, name);
+    return b;
+}
+
+static void
+check_fixture_rows(const double *x, size_t nch, size_t first, double scale)
+{
+    for (size_t i = 0; i < 12; i++) {
+        double a1 = round(sin(0.7 * (double)i) * 1e6) / 1e6, a2 = (double)(i % 4) * 0.25 - 0.5;
+        /* The files write six decimals of a1; the parser is exact to the double nearest. */
+        assert_true(fabs(x[i * nch + first] - a1 * scale) <= 1e-15 * scale);
+        assert_true(x[i * nch + first + 1] == a2 * scale);
+    }
+}
+
+static void
+test_each_dialect_fixture_reads_its_rows_and_rate(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    struct {
+        const char *file, *channels, *format;
+    } cases[] = {
+        {"dewesoft.csv", two_g, "semicolon-separated, time column"},
+        {"ni_xvalue.txt", two_g, "tab-separated, time column"},
+        {"spaces_units.txt", two_g, "space-separated, time column"},
+        {"trailing.csv", two_g, "comma-separated, time column"},
+        {"quoted.csv", two_g, "comma-separated, time column"},
+        {"german.csv", two_ms2, "semicolon-separated, time column"},
+        {"french.csv", two_g, "semicolon-separated, time column"},
+        {"spanish_ms.csv", two_g, "comma-separated, time column"},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        write_sidecar(tu_path(dir, "f.ini"), fixture(cases[c].file), "", cases[c].channels);
+        gr_recording rec;
+        double *x = read_all(tu_path(dir, "f.ini"), &rec);
+        if (rec.fs_hz != 1000.0 || rec.file_channels != 2 || rec.frames != 12)
+            fail_msg("%s: fs %.17g, %d channels, %lld frames", cases[c].file, rec.fs_hz,
+                     rec.file_channels, rec.frames);
+        tu_assert_contains(rec.format, cases[c].format);
+        check_fixture_rows(x, 2, 0, 1.0);
+        free(x);
+    }
+    tu_rmdir(dir);
+}
+
+static void
+test_an_unnamed_time_ramp_is_refused_until_the_sidecar_names_it(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    const char *f = fixture("unnamed_time.csv");
+    write_sidecar(tu_path(dir, "u.ini"), f, "fs_hz = 1000", two_g);
+    refused(tu_path(dir, "u.ini"), "unnamed_time.csv: column 1 rises by a steady step",
+            "time_column = 1");
+    write_sidecar(tu_path(dir, "u.ini"), f, "time_column = 1", two_g);
+    gr_recording rec;
+    double *x = read_all(tu_path(dir, "u.ini"), &rec);
+    assert_true(rec.fs_hz == 1000.0);
+    assert_int_equal(rec.file_channels, 2);
+    check_fixture_rows(x, 2, 0, 1.0);
+    free(x);
+    /* none: every column is a signal (the ramp analysed as asked). */
+    write_sidecar(tu_path(dir, "u.ini"), f, "time_column = none\nfs_hz = 1000", two_g);
+    assert_int_equal(gr_recording_open(tu_path(dir, "u.ini"), &rec), GR_OK);
+    assert_int_equal(rec.file_channels, 3);
+    tu_rmdir(dir);
+}
+
+/* Every spelling the issue lists, with the units as exports write them. */
+static void
+test_each_time_column_spelling_is_taken_for_time(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    static const char *const names[] = {
+        "t [s]", "t (s)", "t_s", "Zeit [s]", "X_Value", "Relative Time", "sec", "Temps (s)",
+        "Tiempo [s]", "Time [s]", "TIME", "Timestamp", "time_s", "Time (s)", "zeit_s",
+        "Temps", "tiempo", "Elapsed Time", "t", "Time_ms", "t [ms]", "Zeit [us]"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        double unit_s = strstr(names[k], "ms") ? 1e-3 : strstr(names[k], "us") ? 1e-6 : 1.0;
+        char text[4096];
+        int n = snprintf(text, sizeof text, "%s,a1\n", names[k]);
+        for (int i = 0; i < 20; i++)
+            n += snprintf(text + n, sizeof text - (size_t)n, "%.6f,%d\n",
+                          (double)i / 2048.0 / unit_s, i % 3);
+        tu_write(tu_path(dir, "s.csv"), text);
+        write_sidecar(tu_path(dir, "s.ini"), "s.csv", "", one_ms2);
+        gr_recording rec;
+        if (gr_recording_open(tu_path(dir, "s.ini"), &rec) != GR_OK)
+            fail_msg("'%s': %s", names[k], gr_errmsg());
+        if (rec.file_channels != 1 || rec.fs_hz != 2048.0)
+            fail_msg("'%s': %d channels at %.17g Hz", names[k], rec.file_channels, rec.fs_hz);
+    }
+    /* A time name with a unit that is no time is a signal: 'Time [V]' rises, so it is
+     * refused as an unnamed ramp rather than read as a signal. */
+    char text[4096];
+    int n = snprintf(text, sizeof text, "Time [V],a1\n");
+    for (int i = 0; i < 20; i++)
+        n += snprintf(text + n, sizeof text - (size_t)n, "%d,%d\n", i, i % 3);
+    tu_write(tu_path(dir, "v.csv"), text);
+    write_sidecar(tu_path(dir, "v.ini"), "v.csv", "fs_hz = 10", one_ms2);
+    refused(tu_path(dir, "v.ini"), "column 1 ('Time [V]') rises", NULL);
+    tu_rmdir(dir);
+}
+
+static void
+test_the_sidecar_names_the_time_column_by_number_or_header(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    /* The time in column 2, under a name no list holds. */
+    char text[4096];
+    int n = snprintf(text, sizeof text, "a1;Messzeit [s];a2\n");
+    for (int i = 0; i < 20; i++)
+        n += snprintf(text + n, sizeof text - (size_t)n, "%d;%d,%03d;%d\n", i % 3, i / 100,
+                      (i % 100) * 10, i % 2);
+    tu_write(tu_path(dir, "m.csv"), text);
+    const char *ways[] = {"time_column = 2", "time_column = Messzeit [s]",
+                          "time_column = Messzeit"};
+    for (size_t k = 0; k < 3; k++) {
+        write_sidecar(tu_path(dir, "m.ini"), "m.csv", ways[k], two_g);
+        gr_recording rec;
+        double *x = read_all(tu_path(dir, "m.ini"), &rec);
+        assert_true(rec.fs_hz == 100.0);
+        assert_int_equal(rec.file_channels, 2);
+        for (int i = 0; i < 20; i++) {
+            assert_true(x[2 * i] == i % 3);
+            assert_true(x[2 * i + 1] == i % 2);
+        }
+        free(x);
+    }
+    write_sidecar(tu_path(dir, "m.ini"), "m.csv", "time_column = Zeit", two_g);
+    refused(tu_path(dir, "m.ini"), "m.ini:7: time_column names a column", "'Zeit'");
+    write_sidecar(tu_path(dir, "m.ini"), "m.csv", "time_column = 4", two_g);
+    refused(tu_path(dir, "m.ini"), "time_column = 4, but the file has 3 columns", NULL);
+    write_sidecar(tu_path(dir, "m.ini"), "m.csv", "time_column = 0", two_g);
+    refused(tu_path(dir, "m.ini"), "m.ini:7: time_column must be", NULL);
+    tu_rmdir(dir);
+}
+
+static void
+test_a_unit_the_file_states_is_checked_against_the_sidecar(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    /* dewesoft.csv states [g]; read as m/s^2 with scale 1 it would be 9.8 times low. */
+    write_sidecar(tu_path(dir, "d.ini"), fixture("dewesoft.csv"), "", two_ms2);
+    refused(tu_path(dir, "d.ini"), "[channel.1] says unit = m/s^2 with scale 1", "states 'g'");
+    /* The scale between them is the calibration: accepted, and applied. */
+    write_sidecar(tu_path(dir, "d.ini"), fixture("dewesoft.csv"), "",
+                  "[channel.1]\nname = a1\nlocation = base\ndirection = y\nunit = m/s^2\n"
+                  "scale = 9.80665\n");
+    gr_recording rec;
+    double *x = read_all(tu_path(dir, "d.ini"), &rec);
+    for (size_t i = 0; i < 12; i++)
+        assert_true(fabs(x[i] - round(sin(0.7 * (double)i) * 1e6) / 1e6 * 9.80665) < 1e-14);
+    free(x);
+    /* german.csv states m/s² (UTF-8): g with scale 1 is refused the same way. */
+    write_sidecar(tu_path(dir, "g.ini"), fixture("german.csv"), "", two_g);
+    refused(tu_path(dir, "g.ini"), "says unit = g with scale 1", "m/s\xC2\xB2");
+    /* A unit row that contradicts the header's bracket. */
+    tu_write(tu_path(dir, "c.csv"), "t [s];a1 [g]\ns;m/s^2\n0;1\n0,01;2\n0,02;3\n");
+    write_sidecar(tu_path(dir, "c.ini"), "c.csv", "", one_ms2);
+    refused(tu_path(dir, "c.ini"), "c.csv:2: the unit row says 'm/s^2' for column 2", NULL);
+    tu_rmdir(dir);
+}
+
+static void
+test_messages_quote_the_files_own_text(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    tu_write(tu_path(dir, "q.csv"), "a;b\n1,5;2\n0.1,0.2;3\n");
+    write_sidecar(tu_path(dir, "q.ini"), "q.csv", "fs_hz = 10", two_g);
+    refused(tu_path(dir, "q.ini"), "q.csv:3: column 1 is not a number: '0.1,0.2'", NULL);
+    tu_write(tu_path(dir, "r.csv"), "a;b\n1,5;2\n1,5;2;7\n");
+    write_sidecar(tu_path(dir, "r.ini"), "r.csv", "fs_hz = 10", two_g);
+    refused(tu_path(dir, "r.ini"), "r.csv:3: ragged row", NULL);
+    tu_write(tu_path(dir, "n.csv"), "a;b\n1,5;2\n1,5;inf\n");
+    write_sidecar(tu_path(dir, "n.ini"), "n.csv", "fs_hz = 10", two_g);
+    refused(tu_path(dir, "n.ini"), "n.csv:3: column 2 is not a finite number: 'inf'", NULL);
+    tu_rmdir(dir);
+}
+
+/* Times rounded as exports print them: six decimals at 25.6 kHz (0.26 sample steps of
+ * rounding), 10 us at 51.2 kHz (up to 0.26 sample off the grid, steps of 10 to 30 us). */
+static void
+test_rounded_time_columns_give_the_daq_rate(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    struct {
+        double fs_hz, quantum_s;
+        const char *extra;
+    } cases[] = {{25600, 1e-6, ""}, {51200, 1e-5, ""}, {51200, 1e-5, "fs_hz = 51200"}};
+    for (size_t c = 0; c < 3; c++) {
+        FILE *f = fopen(tu_path(dir, "r.csv"), "w");
+        assert_non_null(f);
+        fprintf(f, "Time [s],a1\n");
+        size_t n = (size_t)cases[c].fs_hz; /* 1 s */
+        int decimals = (int)lround(-log10(cases[c].quantum_s));
+        for (size_t i = 0; i < n; i++)
+            fprintf(f, "%.*f,%zu\n", decimals, (double)i / cases[c].fs_hz, i % 7);
+        assert_int_equal(fclose(f), 0);
+        write_sidecar(tu_path(dir, "r.ini"), "r.csv", cases[c].extra, one_ms2);
+        gr_recording rec;
+        double *x = read_all(tu_path(dir, "r.ini"), &rec);
+        if (rec.fs_hz != cases[c].fs_hz)
+            fail_msg("%.0f Hz at %g s: read %.17g Hz", cases[c].fs_hz, cases[c].quantum_s,
+                     rec.fs_hz);
+        free(x);
+    }
+    /* A dropped sample in the middle of a long file, at the sidecar's rate and at the one
+     * the time column gives: a whole sample off the grid. */
+    for (int given = 0; given < 2; given++) {
+        FILE *f = fopen(tu_path(dir, "d.csv"), "w");
+        assert_non_null(f);
+        fprintf(f, "t_s,a1\n");
+        for (size_t i = 0; i < 4096; i++)
+            if (i != 3000)
+                fprintf(f, "%.9f,%zu\n", (double)i / 4096, i % 7);
+        assert_int_equal(fclose(f), 0);
+        write_sidecar(tu_path(dir, "d.ini"), "d.csv", given ? "fs_hz = 4096" : "", one_ms2);
+        refused(tu_path(dir, "d.ini"), "d.csv:", "dropped or repeated");
+    }
+    tu_rmdir(dir);
+}
+
+/* 4096 columns, the last analysed. */
+static void
+test_a_file_of_4096_columns_reads_its_last_column(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    FILE *f = fopen(tu_path(dir, "w.csv"), "w");
+    assert_non_null(f);
+    for (int c = 0; c < 4096; c++)
+        fprintf(f, "%sc%d", c ? "," : "", c + 1);
+    fprintf(f, "\n");
+    for (int i = 0; i < 30; i++)
+        for (int c = 0; c < 4096; c++)
+            fprintf(f, "%s%d%s", c ? "," : "", (c * 7 + i * 3) % 11, c == 4095 ? "\n" : "");
+    assert_int_equal(fclose(f), 0);
+    write_sidecar(tu_path(dir, "w.ini"), "w.csv", "fs_hz = 100",
+                  "[channel.4096]\nname = last\nlocation = base\ndirection = z\nunit = g\n"
+                  "scale = 2\n");
+    gr_recording rec;
+    double *x = read_all(tu_path(dir, "w.ini"), &rec);
+    assert_int_equal(rec.file_channels, 4096);
+    assert_int_equal(rec.nch, 1);
+    for (int i = 0; i < 30; i++)
+        assert_true(x[i] == 2.0 * ((4095 * 7 + i * 3) % 11));
+    free(x);
+    tu_rmdir(dir);
+}
+
+/* ---- the known-answer tones through every reader ---- */
+
+#define KA_FS 4096.0
+#define KA_N (8192 * 3)
+
+/* 0.7 at 374.93 Hz and 1.1 at 749.86 Hz (0.86 and 0.72 of a line off), rounded to float
+ * so that float and double formats hold the same values. */
+static double *
+ka_signal(void)
+{
+    double *x = calloc(KA_N, sizeof *x);
+    assert_non_null(x);
+    su_add_tone(x, KA_N, KA_FS, 374.93, 0.7, 0.0);
+    su_add_tone(x, KA_N, KA_FS, 749.86, 1.1, 0.5);
+    for (size_t i = 0; i < KA_N; i++)
+        x[i] = (double)(float)x[i];
+    return x;
+}
+
+typedef struct {
+    double amp[2], freq[2];
+} ka_lines;
+
+static ka_lines
+ka_analyse(const char *ini)
+{
+    gr_recording rec;
+    if (gr_recording_open(ini, &rec) != GR_OK)
+        fail_msg("%s", gr_errmsg());
+    gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(32 * 703 / 60.0, 703 / 60.0);
+    gr_analysis *an = NULL;
+    if (gr_analysis_run(&rec, &cfg, &an) != GR_OK)
+        fail_msg("%s", gr_errmsg());
+    const gr_analysis_result *res = gr_analysis_get(an);
+    assert_false(res->resampled);
+    ka_lines l;
+    for (int k = 0; k < 2; k++) {
+        l.amp[k] = res->raw[0].h[k].amp_peak;
+        l.freq[k] = res->raw[0].h[k].freq_hz;
+    }
+    gr_analysis_free(an);
+    /* Within 1 % of the amplitudes generated. */
+    if (fabs(l.amp[0] - 0.7) > 0.007 || fabs(l.amp[1] - 1.1) > 0.011)
+        fail_msg("%s: 1x %.6g, 2x %.6g", ini, l.amp[0], l.amp[1]);
+    return l;
+}
+
+static void
+ka_same(ka_lines a, ka_lines b, const char *what)
+{
+    for (int k = 0; k < 2; k++)
+        if (a.amp[k] != b.amp[k] || a.freq[k] != b.freq[k])
+            fail_msg("%s: %dx reads %.17g at %.17g Hz, the WAV %.17g at %.17g Hz", what, k + 1,
+                     b.amp[k], b.freq[k], a.amp[k], a.freq[k]);
+}
+
+static ka_lines
+ka_wav(const char *dir, const double *x)
+{
+    gr_channel_desc ch = {1, "a1", "base", "y", GR_UNIT_M_S2, 1.0};
+    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", KA_FS, NULL, NULL,
+                           32, 703, 1, &ch};
+    gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "wav.ini"), "ka.wav", &wc);
+    assert_non_null(w);
+    assert_int_equal(gr_rec_writer_write(w, x, KA_N), GR_OK);
+    assert_int_equal(gr_rec_writer_commit(w), GR_OK);
+    return ka_analyse(tu_path(dir, "wav.ini"));
+}
+
+static void
+test_known_tones_read_the_same_through_text_as_through_wav(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    double *x = ka_signal();
+    ka_lines wav = ka_wav(dir, x);
+    /* German export: Zeit [s], decimal comma, unit row, CRLF; the values at 17 digits are the
+     * float values exactly. */
+    FILE *f = fopen(tu_path(dir, "ka.csv"), "w");
+    assert_non_null(f);
+    fprintf(f, "\xEF\xBB\xBFZeit [s];Beschl. [m/s\xC2\xB2];\r\n");
+    char num[64];
+    for (size_t i = 0; i < KA_N; i++) {
+        fprintf(f, "%.9f;", (double)i / KA_FS);
+        snprintf(num, sizeof num, "%.17g", x[i]);
+        for (char *p = num; *p; p++)
+            if (*p == '.')
+                *p = ',';
+        fprintf(f, "%s;\r\n", num);
+    }
+    assert_int_equal(fclose(f), 0);
+    write_sidecar(tu_path(dir, "csv.ini"), "ka.csv", "", one_ms2);
+    ka_same(wav, ka_analyse(tu_path(dir, "csv.ini")), "text");
+    free(x);
+    tu_rmdir(dir);
+}
+
+/* Reading never writes: the recording's bytes and times are as before. */
+static void
+test_reading_leaves_the_file_as_it_was(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    write_sidecar(tu_path(dir, "d.ini"), fixture("dewesoft.csv"), "", two_g);
+    struct stat before, after;
+    char *bytes = tu_read(fixture("dewesoft.csv"));
+    assert_int_equal(stat(fixture("dewesoft.csv"), &before), 0);
+    gr_recording rec;
+    free(read_all(tu_path(dir, "d.ini"), &rec));
+    assert_int_equal(stat(fixture("dewesoft.csv"), &after), 0);
+    char *again = tu_read(fixture("dewesoft.csv"));
+    assert_string_equal(bytes, again);
+    assert_true(before.st_mtim.tv_sec == after.st_mtim.tv_sec
+                && before.st_mtim.tv_nsec == after.st_mtim.tv_nsec);
+    free(bytes);
+    free(again);
+    tu_rmdir(dir);
+}
+
+int
+main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_dialect_fixture_reads_its_rows_and_rate),
+        cmocka_unit_test(test_an_unnamed_time_ramp_is_refused_until_the_sidecar_names_it),
+        cmocka_unit_test(test_each_time_column_spelling_is_taken_for_time),
+        cmocka_unit_test(test_the_sidecar_names_the_time_column_by_number_or_header),
+        cmocka_unit_test(test_a_unit_the_file_states_is_checked_against_the_sidecar),
+        cmocka_unit_test(test_messages_quote_the_files_own_text),
+        cmocka_unit_test(test_rounded_time_columns_give_the_daq_rate),
+        cmocka_unit_test(test_a_file_of_4096_columns_reads_its_last_column),
+        cmocka_unit_test(test_known_tones_read_the_same_through_text_as_through_wav),
+        cmocka_unit_test(test_reading_leaves_the_file_as_it_was),
+    };
+    return cmocka_run_group_tests_name("ingest", tests, NULL, NULL);
+}
