@@ -85,7 +85,8 @@ typedef struct {
     char time_name[200];             /* or the time column's header text; "" */
     double fs_given_hz;              /* the sidecar's fs_hz, 0 when not given */
     char opts_where[GR_REC_PATH_MAX + 16]; /* "x.ini:7": where fs_hz / time_column is */
-    char variable[200];              /* MAT variable / TDMS group; "" */
+    char variable[200];              /* MAT variable; "" */
+    char group[200];                 /* TDMS group; "" */
     gr_channel_desc ch[GR_REC_MAX_CHANNELS]; /* the analysed channels, in file order */
     size_t nch;
     char warnings[GR_REC_MAX_WARNINGS][256];

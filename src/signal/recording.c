@@ -29,7 +29,7 @@
 
 const gr_key_spec gr_recording_schema[] = {
     {"recording", "file", GR_KEY_TEXT, REQ, 0, 0, NULL,
-     "the recording file, relative to this sidecar (WAV, FLAC, W64, RF64, AIFF, CSV/TXT)"},
+     "the recording file, relative to this sidecar (WAV, FLAC, W64, RF64, AIFF, CSV/TXT, TDMS)"},
     {"recording", "provenance", GR_KEY_CHOICE, REQ, 0, 0, "measured|synthetic",
      "measured on a rig, or synthetic (made by a program)"},
     {"recording", "source", GR_KEY_TEXT, REQ, 0, 0, NULL,
@@ -39,6 +39,8 @@ const gr_key_spec gr_recording_schema[] = {
      "sample rate [Hz]: required for text without a time column, else checked against the file"},
     {"recording", "time_column", GR_KEY_TEXT, 0, 0, 0, NULL,
      "text: the time column, 1-based or as the header writes it; none: no column is time"},
+    {"recording", "group", GR_KEY_TEXT, 0, 0, 0, NULL,
+     "TDMS: the group whose channels are the recording's (default: the only one with data)"},
     {"recording", "gear", GR_KEY_TEXT, 0, 0, 0, NULL,
      "gear config of the pair (relative to this sidecar); needs condition"},
     {"recording", "condition", GR_KEY_TEXT, 0, 0, 0, NULL,
@@ -101,7 +103,9 @@ open_source(const gr_recording *r)
     gr_outfile_protect(r->path); /* the recording itself: never an output of this run */
     gr_source_opts o = {r->time_column, r->time_name[0] ? r->time_name : NULL, r->fs_given_hz,
                         r->opts_where[0] ? r->opts_where : NULL,
-                        r->variable[0] ? r->variable : NULL};
+                        r->variable[0] ? r->variable : NULL, r->group[0] ? r->group : NULL};
+    if (gr_source_is_tdms(r->path))
+        return gr_tdms_source_open(r->path, &o);
     return gr_source_is_text(r->path) ? gr_text_source_open(r->path, &o)
                                       : gr_sndfile_source_open(r->path);
 }
@@ -188,6 +192,8 @@ read_sidecar(const gr_config *c, gr_recording *r)
         return rc;
     if (gr_config_has(c, "recording", "fs_hz"))
         gr_config_real(c, "recording", "fs_hz", &r->fs_given_hz);
+    if (gr_config_has(c, "recording", "group"))
+        copy_text(c, "recording", "group", r->group, sizeof r->group);
     int wl = gr_config_line(c, "recording", r->fs_given_hz > 0 ? "fs_hz" : "time_column");
     if (wl > 0)
         snprintf(r->opts_where, sizeof r->opts_where, "%s:%d", path, wl);

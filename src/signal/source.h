@@ -4,7 +4,7 @@
  * channel (column), interleaved, as doubles. Integer PCM arrives normalised to +-1 by
  * libsndfile (an integer q of a b-bit file reads q / 2^(b-1)), floats and text as stored.
  * recording.c picks the channels the sidecar names and applies their calibration.
- * Two backends: sndfile_io.c (the one file that includes <sndfile.h>) and text_io.c.
+ * Backends: sndfile_io.c (the one file that includes <sndfile.h>), text_io.c, tdms_io.c.
  * Not a public header: nothing outside src/signal includes it.
  */
 #ifndef GEARRIG_SIGNAL_SOURCE_H
@@ -35,7 +35,8 @@ typedef struct {
     const char *time_name; /* or the column's header text; NULL */
     double fs_hz;          /* the sidecar's rate, 0 when it gives none */
     const char *where;     /* "x.ini:7", the sidecar line of fs_hz / time_column, for messages */
-    const char *variable;  /* MAT: the variable; TDMS: the group; NULL: the only one */
+    const char *variable;  /* MAT: the variable; NULL: the only numeric one */
+    const char *group;     /* TDMS: the group; NULL: the only one with data */
 } gr_source_opts;
 
 typedef struct gr_source gr_source;
@@ -63,6 +64,10 @@ const char *gr_source_accel_unit(const char *unit);
 /* Delimited text: checked whole on open (a first pass that keeps nothing but counts), so
  * that a bad line is refused before any analysis. */
 gr_source *gr_text_source_open(const char *path, const gr_source_opts *opts);
+
+/* NI TDMS (tdms_io.c): the numeric channels of one group. */
+gr_source *gr_tdms_source_open(const char *path, const gr_source_opts *opts);
+bool gr_source_is_tdms(const char *path); /* by the extension .tdms */
 
 /* True when the path names a text export (.csv, .txt, .tsv, .dat), by its extension. */
 bool gr_source_is_text(const char *path);

@@ -1,0 +1,505 @@
+/* tests/test_formats.c: the binary and exchange formats rigs export (NI TDMS), read through
+ * the one recording reader.
+ *
+ * References, none of them this code's output:
+ * - tests/data/tdms/: four files of npTDMS's test data (LGPL-3.0, PROVENANCE.md there),
+ *   whose contents were established by a standalone parser written from NI's format
+ *   description and agree with npTDMS's own test expectations (the values below);
+ * - files built byte by byte here from NI's "TDMS File Format Internal Structure": lead-in,
+ *   metadata, contiguous and interleaved chunks, a segment that reuses the previous object
+ *   list, a linear scale; and the same files cut short or with lying counts;
+ * - the known-answer tones (tests/test_ingest.c): 0.7 at 374.93 Hz and 1.1 at 749.86 Hz
+ *   stored as f32 must read the very digits the float WAV gives.
+ */
+#include "testutil.h"
+#include "sigutil.h"
+
+#include "gearrig/analysis.h"
+#include "gearrig/error.h"
+#include "gearrig/recording.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdint.h>
+
+static void
+write_sidecar(const char *path, const char *file, const char *extra, int nch)
+{
+    char buf[8192];
+    int n = snprintf(buf, sizeof buf,
+                     "[recording]\nfile = %s\nprovenance = measured\nsource = tests/test_formats.c\n"
+                     "pinion_teeth = 32\nspeed_rpm = 703\n%s\n", file, extra);
+    for (int c = 1; c <= nch; c++)
+        n += snprintf(buf + n, sizeof buf - (size_t)n, "[channel.%d]\nname = c%d\nlocation = base\n"
+                      "direction = y\nunit = m/s^2\nscale = 1\n", c, c);
+    tu_write(path, buf);
+}
+
+static const char *
+fixture(const char *name)
+{
+    static char buf[4][PATH_MAX];
+    static int k;
+    char cwd[PATH_MAX - 300];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    char *b = buf[k++ % 4];
+    snprintf(b, PATH_MAX, "%s/tests/data/%s", cwd, name);
+    return b;
+}
+
+static double *
+read_all(const char *ini, gr_recording *rec)
+{
+    if (gr_recording_open(ini, rec) != GR_OK)
+        fail_msg("%s", gr_errmsg());
+    gr_rec_reader *r = gr_rec_reader_open(rec);
+    if (!r)
+        fail_msg("%s", gr_errmsg());
+    double *x = malloc(((size_t)rec->frames + 1) * rec->nch * sizeof *x);
+    assert_non_null(x);
+    size_t got = 0, total = 0;
+    do {
+        size_t want = (size_t)rec->frames - total + 1;
+        if (want > 777)
+            want = 777; /* uneven blocks across chunks and segments */
+        if (gr_rec_reader_read(r, x + total * rec->nch, want, &got) != GR_OK)
+            fail_msg("%s", gr_errmsg());
+        total += got;
+    } while (got > 0);
+    assert_int_equal(total, rec->frames);
+    gr_rec_reader_close(r);
+    return x;
+}
+
+static void
+refused(const char *ini, const char *needle1, const char *needle2)
+{
+    gr_recording rec;
+    gr_error_clear();
+    int rc = gr_recording_open(ini, &rec);
+    if (rc == GR_OK) {
+        gr_rec_reader *r = gr_rec_reader_open(&rec);
+        double buf[8192];
+        size_t got = 1;
+        while (r && rc == GR_OK && got > 0)
+            rc = gr_rec_reader_read(r, buf, 8192 / rec.nch, &got);
+        gr_rec_reader_close(r);
+        if (!r)
+            rc = GR_EIO;
+    }
+    if (rc == GR_OK)
+        fail_msg("accepted %s", ini);
+    tu_assert_contains(gr_errmsg(), needle1);
+    if (needle2)
+        tu_assert_contains(gr_errmsg(), needle2);
+}
+
+/* ---- the npTDMS files ---- */
+
+static void
+test_tdms_files_of_labview_and_daqmx_read_their_established_values(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    gr_recording rec;
+    /* One period of sin(2 pi k / 128), f64, wf_increment 1 ms. */
+    write_sidecar(tu_path(dir, "a.ini"), fixture("tdms/raw_timestamps.tdms"), "", 1);
+    double *x = read_all(tu_path(dir, "a.ini"), &rec);
+    assert_true(rec.fs_hz == 1000.0);
+    assert_int_equal(rec.frames, 128);
+    for (int k = 0; k < 128; k++)
+        assert_true(fabs(x[k] - sin(6.283185307179586 * k / 128.0)) < 1e-15);
+    free(x);
+    /* Big-endian, two f64 channels over two segments (1 + 6 chunks of 500). */
+    write_sidecar(tu_path(dir, "b.ini"), fixture("tdms/big_endian.tdms"), "", 2);
+    x = read_all(tu_path(dir, "b.ini"), &rec);
+    assert_true(rec.fs_hz == 1000.0);
+    assert_int_equal(rec.frames, 3500);
+    static const double phase[5] = {0.0, 0.0634175857813252, 0.1265798623799041,
+                                    0.18923254844743084, 0.25112341416658135};
+    double amax = -INFINITY, amin = INFINITY;
+    for (int i = 0; i < 3500; i++) {
+        if (i < 500)
+            assert_true(x[2 * i] == 0.0); /* Amplitude sweep: its first chunk is 0 */
+        amax = fmax(amax, x[2 * i]);
+        amin = fmin(amin, x[2 * i]);
+    }
+    /* The dump's extremes and last values (formats/PROVENANCE.md). */
+    assert_true(amax == 5.999957363359484 && amin == -5.9980092134997065);
+    assert_true(x[2 * 3499] == 5.067986572324634 && x[2 * 3499 + 1] == 0.8446644287207723);
+    for (int i = 0; i < 5; i++)
+        assert_true(fabs(x[2 * i + 1] - phase[i]) < 1e-15);
+    free(x);
+    /* DAQmx raw data: 7 i16 channels in 14-byte rows, NI_Scale[1] linear. */
+    write_sidecar(tu_path(dir, "c.ini"), fixture("tdms/raw1.tdms"), "", 7);
+    x = read_all(tu_path(dir, "c.ini"), &rec);
+    assert_true(rec.fs_hz == 50000.0);
+    assert_int_equal(rec.frames, 2000);
+    assert_int_equal(rec.file_channels, 7);
+    static const double first[4] = {-0.18402661, 0.14801477, -0.24506363, -0.29725028};
+    static const int raw2[3] = {3376, 2129, 2503}; /* Second Chan's stored integers */
+    for (int i = 0; i < 4; i++)
+        assert_true(fabs(x[7 * i] - first[i]) < 5e-9);
+    for (int i = 0; i < 3; i++)
+        assert_true(fabs(x[7 * i + 1] - raw2[i] * 0.0003051850947599719) < 1e-15);
+    free(x);
+    /* Incremental metadata over 9 segments, three groups: one must be named. */
+    write_sidecar(tu_path(dir, "d.ini"), fixture("tdms/Digital_Input.tdms"), "", 1);
+    refused(tu_path(dir, "d.ini"), "more than one group", "group = ");
+    const char *groups[2] = {"07/09/2012 06:58:23 PM - Digital Input - All Data",
+                             "07/09/2012 06:58:23 PM - Digital Input - Decimated Data_Level1"};
+    const long long len[2] = {20000, 400};
+    const double fs[2] = {2000, 40};
+    for (int g = 0; g < 2; g++) {
+        char extra[256];
+        snprintf(extra, sizeof extra, "group = %s", groups[g]);
+        write_sidecar(tu_path(dir, "d.ini"), fixture("tdms/Digital_Input.tdms"), extra, 1);
+        x = read_all(tu_path(dir, "d.ini"), &rec);
+        assert_int_equal(rec.frames, len[g]);
+        assert_true(rec.fs_hz == fs[g]);
+        for (long long i = 0; i < len[g]; i++)
+            assert_true(x[i] == (double)(i % 2));
+        free(x);
+    }
+    write_sidecar(tu_path(dir, "d.ini"), fixture("tdms/Digital_Input.tdms"), "group = Nope", 1);
+    refused(tu_path(dir, "d.ini"), "no group of that name", "'Nope'");
+    tu_rmdir(dir);
+}
+
+/* ---- a TDMS writer from NI's description ---- */
+
+typedef struct {
+    unsigned char *b;
+    size_t n, cap;
+} bytes;
+
+static void
+put(bytes *o, const void *p, size_t n)
+{
+    if (o->n + n > o->cap) {
+        o->cap = 2 * (o->n + n) + 1024;
+        o->b = realloc(o->b, o->cap);
+        assert_non_null(o->b);
+    }
+    memcpy(o->b + o->n, p, n);
+    o->n += n;
+}
+
+static void
+put_u32(bytes *o, uint32_t v)
+{
+    unsigned char b[4] = {(unsigned char)v, (unsigned char)(v >> 8), (unsigned char)(v >> 16),
+                          (unsigned char)(v >> 24)};
+    put(o, b, 4);
+}
+
+static void
+put_u64(bytes *o, uint64_t v)
+{
+    put_u32(o, (uint32_t)v);
+    put_u32(o, (uint32_t)(v >> 32));
+}
+
+static void
+put_str(bytes *o, const char *s)
+{
+    put_u32(o, (uint32_t)strlen(s));
+    put(o, s, strlen(s));
+}
+
+static void
+put_f64(bytes *o, double d)
+{
+    uint64_t u;
+    memcpy(&u, &d, 8);
+    put_u64(o, u);
+}
+
+/* A channel object: f32 values a chunk, with wf_increment and, when slope != 1, a linear
+ * NI_Scale[0] it is stored unscaled by. */
+static void
+put_channel(bytes *m, const char *path, uint64_t values, double dt, double slope, uint32_t type)
+{
+    put_str(m, path);
+    put_u32(m, 20);
+    put_u32(m, type);
+    put_u32(m, 1);
+    put_u64(m, values);
+    put_u32(m, slope != 1 ? 5 : 1);
+    put_str(m, "wf_increment");
+    put_u32(m, 10);
+    put_f64(m, dt);
+    if (slope != 1) {
+        put_str(m, "NI_Scaling_Status");
+        put_u32(m, 0x20);
+        put_str(m, "unscaled");
+        put_str(m, "NI_Scale[0]_Scale_Type");
+        put_u32(m, 0x20);
+        put_str(m, "Linear");
+        put_str(m, "NI_Scale[0]_Linear_Slope");
+        put_u32(m, 10);
+        put_f64(m, slope);
+        put_str(m, "NI_Scale[0]_Linear_Y_Intercept");
+        put_u32(m, 10);
+        put_f64(m, 0.0);
+    }
+}
+
+static void
+put_segment(bytes *o, uint32_t toc, const bytes *meta, const bytes *raw)
+{
+    put(o, "TDSm", 4);
+    put_u32(o, toc);
+    put_u32(o, 4713);
+    put_u64(o, (uint64_t)meta->n + raw->n);
+    put_u64(o, (uint64_t)meta->n);
+    put(o, meta->b, meta->n);
+    put(o, raw->b, raw->n);
+}
+
+static void
+write_bytes(const char *path, const bytes *b)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(b->b, 1, b->n, f), b->n);
+    assert_int_equal(fclose(f), 0);
+}
+
+#define KA_FS 4096.0
+#define KA_N (8192 * 3)
+
+static double *
+ka_signal(void)
+{
+    double *x = calloc(KA_N, sizeof *x);
+    assert_non_null(x);
+    su_add_tone(x, KA_N, KA_FS, 374.93, 0.7, 0.0);
+    su_add_tone(x, KA_N, KA_FS, 749.86, 1.1, 0.5);
+    for (size_t i = 0; i < KA_N; i++)
+        x[i] = (double)(float)x[i];
+    return x;
+}
+
+typedef struct {
+    double amp[2], freq[2];
+} ka_lines;
+
+static ka_lines
+ka_analyse(const char *ini, size_t ch)
+{
+    gr_recording rec;
+    if (gr_recording_open(ini, &rec) != GR_OK)
+        fail_msg("%s", gr_errmsg());
+    gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(32 * 703 / 60.0, 703 / 60.0);
+    gr_analysis *an = NULL;
+    if (gr_analysis_run(&rec, &cfg, &an) != GR_OK)
+        fail_msg("%s", gr_errmsg());
+    const gr_analysis_result *res = gr_analysis_get(an);
+    assert_false(res->resampled);
+    ka_lines l;
+    for (int k = 0; k < 2; k++) {
+        l.amp[k] = res->raw[ch].h[k].amp_peak;
+        l.freq[k] = res->raw[ch].h[k].freq_hz;
+    }
+    gr_analysis_free(an);
+    if (fabs(l.amp[0] - 0.7) > 0.007 || fabs(l.amp[1] - 1.1) > 0.011)
+        fail_msg("%s: 1x %.6g, 2x %.6g", ini, l.amp[0], l.amp[1]);
+    return l;
+}
+
+static void
+ka_same(ka_lines a, ka_lines b, const char *what)
+{
+    for (int k = 0; k < 2; k++)
+        if (a.amp[k] != b.amp[k] || a.freq[k] != b.freq[k])
+            fail_msg("%s: %dx reads %.17g at %.17g Hz, the WAV %.17g at %.17g Hz", what, k + 1,
+                     b.amp[k], b.freq[k], a.amp[k], a.freq[k]);
+}
+
+static ka_lines
+ka_wav(const char *dir, const double *x)
+{
+    gr_channel_desc ch = {1, "a1", "base", "y", GR_UNIT_M_S2, 1.0};
+    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", KA_FS, NULL, NULL,
+                           32, 703, 1, &ch};
+    gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "wav.ini"), "ka.wav", &wc);
+    assert_non_null(w);
+    assert_int_equal(gr_rec_writer_write(w, x, KA_N), GR_OK);
+    assert_int_equal(gr_rec_writer_commit(w), GR_OK);
+    return ka_analyse(tu_path(dir, "wav.ini"), 0);
+}
+
+/* f32 values of x[from, to) (negated when neg) into raw. */
+static void
+put_f32s(bytes *raw, const double *x, size_t from, size_t to, bool neg)
+{
+    for (size_t i = from; i < to; i++) {
+        float f = (float)(neg ? -x[i] : x[i]);
+        uint32_t u;
+        memcpy(&u, &f, 4);
+        put_u32(raw, u);
+    }
+}
+
+/* Segment 1: the object list and the first third, contiguous (a1's values, then a2's =
+ * -a1); segment 2: metadata without a new list, changing the chunk to half a third; segment
+ * 3: raw data only (list and index carry on); segment 4: a new list of the same channels,
+ * interleaved. */
+static void
+write_ka_tdms(const char *path, const double *x)
+{
+    bytes out = {0}, meta = {0}, raw = {0};
+    size_t third = KA_N / 3, half = third / 2;
+    put_u32(&meta, 4);
+    put_str(&meta, "/");
+    put_u32(&meta, 0xFFFFFFFF);
+    put_u32(&meta, 0);
+    put_str(&meta, "/'Rig'");
+    put_u32(&meta, 0xFFFFFFFF);
+    put_u32(&meta, 0);
+    put_channel(&meta, "/'Rig'/'a1'", third, 1 / KA_FS, 1, 9);
+    put_channel(&meta, "/'Rig'/'a2'", third, 1 / KA_FS, 1, 9);
+    put_f32s(&raw, x, 0, third, false);
+    put_f32s(&raw, x, 0, third, true);
+    put_segment(&out, 0x0E, &meta, &raw);
+
+    meta.n = raw.n = 0;
+    put_u32(&meta, 2);
+    for (int c = 0; c < 2; c++) {
+        put_str(&meta, c ? "/'Rig'/'a2'" : "/'Rig'/'a1'");
+        put_u32(&meta, 20);
+        put_u32(&meta, 9);
+        put_u32(&meta, 1);
+        put_u64(&meta, half);
+        put_u32(&meta, 0);
+    }
+    put_f32s(&raw, x, third, third + half, false);
+    put_f32s(&raw, x, third, third + half, true);
+    put_segment(&out, 0x0A, &meta, &raw);
+
+    bytes none = {0};
+    raw.n = 0;
+    put_f32s(&raw, x, third + half, 2 * third, false);
+    put_f32s(&raw, x, third + half, 2 * third, true);
+    put_segment(&out, 0x08, &none, &raw);
+
+    meta.n = raw.n = 0;
+    for (size_t i = 2 * third; i < KA_N; i++) {
+        put_f32s(&raw, x, i, i + 1, false);
+        put_f32s(&raw, x, i, i + 1, true);
+    }
+    put_u32(&meta, 2);
+    put_channel(&meta, "/'Rig'/'a1'", KA_N - 2 * third, 1 / KA_FS, 1, 9);
+    put_channel(&meta, "/'Rig'/'a2'", KA_N - 2 * third, 1 / KA_FS, 1, 9);
+    put_segment(&out, 0x2E, &meta, &raw);
+    write_bytes(path, &out);
+    free(out.b);
+    free(meta.b);
+    free(raw.b);
+}
+
+static void
+test_known_tones_read_the_same_through_tdms_as_through_wav(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    double *x = ka_signal();
+    ka_lines wav = ka_wav(dir, x);
+    write_ka_tdms(tu_path(dir, "ka.tdms"), x);
+    write_sidecar(tu_path(dir, "t.ini"), "ka.tdms", "", 2);
+    gr_recording rec;
+    double *y = read_all(tu_path(dir, "t.ini"), &rec);
+    assert_int_equal(rec.frames, KA_N);
+    assert_true(rec.fs_hz == KA_FS);
+    for (size_t i = 0; i < KA_N; i++)
+        if (y[2 * i] != x[i] || y[2 * i + 1] != -x[i])
+            fail_msg("frame %zu: %.17g %.17g, wrote %.17g", i, y[2 * i], y[2 * i + 1], x[i]);
+    free(y);
+    ka_same(wav, ka_analyse(tu_path(dir, "t.ini"), 0), "TDMS");
+    free(x);
+    tu_rmdir(dir);
+}
+
+/* A file cut anywhere, a count that the file cannot hold, a segment offset past the end, a
+ * wrong tag, an unknown type: refused naming the file and the byte. */
+static void
+test_bad_tdms_is_refused_naming_the_file_and_offset(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    double x[64];
+    for (int i = 0; i < 64; i++)
+        x[i] = sin(i);
+    bytes meta = {0}, raw = {0}, out = {0};
+    put_u32(&meta, 1);
+    put_channel(&meta, "/'g'/'c'", 64, 1e-3, 0.5, 9);
+    put_f32s(&raw, x, 0, 64, false);
+    put_segment(&out, 0x0E, &meta, &raw);
+    write_bytes(tu_path(dir, "ok.tdms"), &out);
+    write_sidecar(tu_path(dir, "ok.ini"), "ok.tdms", "", 1);
+    gr_recording rec;
+    double *y = read_all(tu_path(dir, "ok.ini"), &rec);
+    for (int i = 0; i < 64; i++) /* the linear scale: stored unscaled, slope 0.5 */
+        assert_true(y[i] == 0.5 * (double)(float)x[i]);
+    free(y);
+    /* Cut at every length short of the whole: refused (or, cut inside the metadata or data,
+     * never read short). */
+    bytes cut = out;
+    write_sidecar(tu_path(dir, "cut.ini"), "cut.tdms", "", 1);
+    for (size_t n = 0; n < out.n; n += (n < 40 ? 1 : 7)) {
+        cut.n = n;
+        write_bytes(tu_path(dir, "cut.tdms"), &cut);
+        gr_error_clear();
+        refused(tu_path(dir, "cut.ini"), "cut.tdms", n == 0 ? "no channel" : "byte");
+    }
+    /* A value count far beyond the file. */
+    bytes lie = {0};
+    put(&lie, out.b, out.n);
+    size_t count_at = 28 + 4 + 4 + strlen("/'g'/'c'") + 4 + 4 + 4; /* nobj, path, len, type, dim */
+    uint64_t huge = 1ull << 60;
+    memcpy(lie.b + count_at, &huge, 8);
+    write_bytes(tu_path(dir, "cut.tdms"), &lie);
+    refused(tu_path(dir, "cut.ini"), "byte 0", "less than one chunk");
+    /* The next-segment offset past the end. */
+    memcpy(lie.b, out.b, out.n);
+    uint64_t far = 1ull << 40;
+    memcpy(lie.b + 12, &far, 8);
+    write_bytes(tu_path(dir, "cut.tdms"), &lie);
+    refused(tu_path(dir, "cut.ini"), "segment at byte 0 says it runs 1099511627776 bytes", NULL);
+    /* Not TDMS at all, and an unknown data type. */
+    memcpy(lie.b, out.b, out.n);
+    memcpy(lie.b, "TDSh", 4);
+    write_bytes(tu_path(dir, "cut.tdms"), &lie);
+    refused(tu_path(dir, "cut.ini"), "no TDMS segment at byte 0", NULL);
+    memcpy(lie.b, out.b, out.n);
+    uint32_t bad = 0x77;
+    memcpy(lie.b + count_at - 8, &bad, 4);
+    write_bytes(tu_path(dir, "cut.tdms"), &lie);
+    refused(tu_path(dir, "cut.ini"), "unknown data type", "0x77");
+    /* Two segments, the second's lead-in cut: the byte where it starts. */
+    bytes two = {0};
+    put(&two, out.b, out.n);
+    put(&two, out.b, 20);
+    write_bytes(tu_path(dir, "cut.tdms"), &two);
+    char where[64];
+    snprintf(where, sizeof where, "at byte %zu", out.n);
+    refused(tu_path(dir, "cut.ini"), where, "lead-in");
+    free(two.b);
+    free(lie.b);
+    free(out.b);
+    free(meta.b);
+    free(raw.b);
+    tu_rmdir(dir);
+}
+
+int
+main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tdms_files_of_labview_and_daqmx_read_their_established_values),
+        cmocka_unit_test(test_known_tones_read_the_same_through_tdms_as_through_wav),
+        cmocka_unit_test(test_bad_tdms_is_refused_naming_the_file_and_offset),
+    };
+    return cmocka_run_group_tests_name("formats", tests, NULL, NULL);
+}
