@@ -1,5 +1,5 @@
 /* tests/test_formats.c: the binary and exchange formats rigs export (NI TDMS), read through
- * the one recording reader.
+ * the one recording reader: NI TDMS and UFF dataset 58.
  *
  * References, none of them this code's output:
  * - tests/data/tdms/: four files of npTDMS's test data (LGPL-3.0, PROVENANCE.md there),
@@ -8,6 +8,9 @@
  * - files built byte by byte here from NI's "TDMS File Format Internal Structure": lead-in,
  *   metadata, contiguous and interleaved chunks, a segment that reuses the previous object
  *   list, a linear scale; and the same files cut short or with lying counts;
+ * - tests/data/uff/: three files of pyuff's test data (MIT), their contents established by
+ *   a standalone parser of the dataset-58 layout; UFF files written here from the record
+ *   layout, ASCII and 58b in both byte orders;
  * - the known-answer tones (tests/test_ingest.c): 0.7 at 374.93 Hz and 1.1 at 749.86 Hz
  *   stored as f32 must read the very digits the float WAV gives.
  */
@@ -493,6 +496,216 @@ test_bad_tdms_is_refused_naming_the_file_and_offset(void **state)
     tu_rmdir(dir);
 }
 
+/* ---- UFF dataset 58 ---- */
+
+static void
+test_uff_files_of_catman_and_pyuff_read_their_established_values(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    gr_recording rec;
+    /* catman's ASCII 58 states m/s²: read as m/s^2 (the sidecar's unit agrees). */
+    write_sidecar(tu_path(dir, "a.ini"), fixture("uff/time-history-not-all-columns-filled.uff"),
+                  "", 1);
+    double *x = read_all(tu_path(dir, "a.ini"), &rec);
+    assert_true(rec.fs_hz == 20000.0);
+    assert_int_equal(rec.frames, 13);
+    static const double first[6] = {-3.81956, -3.56616, -2.98987, -2.62207, -3.22879, -3.63712};
+    for (int i = 0; i < 6; i++)
+        assert_true(x[i] == first[i]);
+    assert_true(x[12] == -5.84096);
+    free(x);
+    /* 58b little-endian doubles: sin(2 pi 5 t) rounded to float, unit g. */
+    char text[2048];
+    snprintf(text, sizeof text, "[recording]\nfile = %s\nprovenance = measured\nsource = t\n"
+             "pinion_teeth = 32\nspeed_rpm = 703\n[channel.1]\nname = s\nlocation = base\n"
+             "direction = y\nunit = g\nscale = 1\n", fixture("uff/binary8byte.uff"));
+    tu_write(tu_path(dir, "b.ini"), text);
+    x = read_all(tu_path(dir, "b.ini"), &rec);
+    assert_true(rec.fs_hz == 100.0);
+    assert_int_equal(rec.frames, 250);
+    for (int i = 0; i < 250; i++)
+        assert_true(x[i] == (double)(float)sin(6.283185307179586 * 5 * i / 100.0)
+                    || fabs(x[i] - sin(6.283185307179586 * 5 * i / 100.0)) < 7.5e-6);
+    assert_true(x[1] == 0.30901697278022766 && x[5] == 1.0);
+    free(x);
+    /* The unit the file states is checked: the g file read as m/s^2 with scale 1. */
+    write_sidecar(tu_path(dir, "c.ini"), fixture("uff/binary8byte.uff"), "", 1);
+    refused(tu_path(dir, "c.ini"), "says unit = m/s^2 with scale 1", "states 'g'");
+    /* An FRF is no time response. */
+    write_sidecar(tu_path(dir, "d.ini"), fixture("uff/non_ascii_header.uff"), "", 1);
+    refused(tu_path(dir, "d.ini"), "no time response", "function type 4");
+    tu_rmdir(dir);
+}
+
+/* One dataset 58 (ASCII, or 58b in the byte order given) of x[n] (negated when neg). */
+static void
+put_uff58(bytes *o, const double *x, size_t n, double dx, int otype, int binary_order,
+          const char *name, bool neg)
+{
+    char line[256];
+    size_t vs = otype == 2 ? 4 : 8;
+    put(o, "    -1\n", 7);
+    if (binary_order) {
+        snprintf(line, sizeof line, "    58b%6d%6d%12d%12zu%6d%6d%12d%12d\n", binary_order, 2, 11,
+                 n * vs, 0, 0, 0, 0);
+        put(o, line, strlen(line));
+    } else
+        put(o, "    58\n", 7);
+    snprintf(line, sizeof line, "%-80s\nNONE\nNONE\nNONE\nNONE\n", name);
+    put(o, line, strlen(line));
+    snprintf(line, sizeof line, "%5d%10d%5d%10d %-10s%10d%4d %-10s%10d%4d\n", 1, 0, 0, 0, "acc",
+             1, 3, "NONE", 0, 0);
+    put(o, line, strlen(line));
+    snprintf(line, sizeof line, "%10d%10zu%10d%13.5E%13.5E%13.5E\n", otype, n, 1, 0.0, dx, 0.0);
+    put(o, line, strlen(line));
+    snprintf(line, sizeof line, "%10d%5d%5d%5d %-20s %-20s\n", 17, 0, 0, 0, "Time", "s");
+    put(o, line, strlen(line));
+    snprintf(line, sizeof line, "%10d%5d%5d%5d %-20s %-20s\n", 12, 0, 0, 0, "Acceleration",
+             "m/s^2");
+    put(o, line, strlen(line));
+    for (int k = 0; k < 2; k++) {
+        snprintf(line, sizeof line, "%10d%5d%5d%5d %-20s %-20s\n", 0, 0, 0, 0, "NONE", "NONE");
+        put(o, line, strlen(line));
+    }
+    if (binary_order) {
+        for (size_t i = 0; i < n; i++) {
+            unsigned char b[8];
+            double v = neg ? -x[i] : x[i];
+            if (otype == 2) {
+                float f = (float)v;
+                memcpy(b, &f, 4);
+            } else
+                memcpy(b, &v, 8);
+            if (binary_order == 2)
+                for (size_t j = 0; j < vs / 2; j++) {
+                    unsigned char t = b[j];
+                    b[j] = b[vs - 1 - j];
+                    b[vs - 1 - j] = t;
+                }
+            put(o, b, vs);
+        }
+        put(o, "\n", 1);
+    } else {
+        size_t per = otype == 2 ? 6 : 4;
+        for (size_t i = 0; i < n; i++) {
+            double v = neg ? -x[i] : x[i];
+            if (otype == 2)
+                snprintf(line, sizeof line, "%13.5E", v);
+            else
+                snprintf(line, sizeof line, "%20.12E", v);
+            put(o, line, strlen(line));
+            if (i % per == per - 1 || i + 1 == n)
+                put(o, "\n", 1);
+        }
+    }
+    put(o, "    -1\n", 7);
+}
+
+static void
+test_known_tones_read_the_same_through_uff58_as_through_wav(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    double *x = ka_signal();
+    ka_lines wav = ka_wav(dir, x);
+    /* 58b: a big-endian single channel and a little-endian one, both the float values. */
+    bytes b = {0};
+    put_uff58(&b, x, KA_N, 1 / KA_FS, 2, 2, "a1 big-endian", false);
+    put_uff58(&b, x, KA_N, 1 / KA_FS, 2, 1, "a2 little-endian", true);
+    write_bytes(tu_path(dir, "ka.uff"), &b);
+    write_sidecar(tu_path(dir, "u.ini"), "ka.uff", "", 2);
+    gr_recording rec;
+    double *y = read_all(tu_path(dir, "u.ini"), &rec);
+    assert_true(rec.fs_hz == KA_FS); /* 1/4096 printed as 2.44141E-04: 4095.9984 Hz snapped */
+    for (size_t i = 0; i < KA_N; i++)
+        assert_true(y[2 * i] == x[i] && y[2 * i + 1] == -x[i]);
+    free(y);
+    ka_same(wav, ka_analyse(tu_path(dir, "u.ini"), 0), "UFF 58b");
+    /* ASCII doubles at E20.12: 13 digits, so the lines agree with the WAV to 1e-9. */
+    b.n = 0;
+    put_uff58(&b, x, KA_N, 1 / KA_FS, 4, 0, "a1", false);
+    write_bytes(tu_path(dir, "kb.uff"), &b);
+    write_sidecar(tu_path(dir, "v.ini"), "kb.uff", "", 1);
+    ka_lines a = ka_analyse(tu_path(dir, "v.ini"), 0);
+    for (int k = 0; k < 2; k++)
+        assert_true(fabs(a.amp[k] - wav.amp[k]) < 1e-9 * wav.amp[k]);
+    free(b.b);
+    free(x);
+    tu_rmdir(dir);
+}
+
+static char *
+find_bytes(unsigned char *hay, size_t n, const char *needle, size_t k)
+{
+    for (size_t i = 0; i + k <= n; i++)
+        if (memcmp(hay + i, needle, k) == 0)
+            return (char *)hay + i;
+    return NULL;
+}
+
+static void
+test_bad_uff_is_refused_naming_the_file_and_line_or_byte(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    double x[20];
+    for (int i = 0; i < 20; i++)
+        x[i] = cos(i);
+    write_sidecar(tu_path(dir, "u.ini"), "u.uff", "", 1);
+    bytes b = {0};
+    /* Record 7 says 21 points, the data hold 20. */
+    put_uff58(&b, x, 20, 0.01, 4, 0, "a", false);
+    char *txt = calloc(1, b.n + 1);
+    memcpy(txt, b.b, b.n);
+    char *p = strstr(txt, "        20         1");
+    assert_non_null(p);
+    p[9] = '1';
+    tu_write(tu_path(dir, "u.uff"), txt);
+    refused(tu_path(dir, "u.ini"), "u.uff:", "holds 20 values where record 7 says 21 points");
+    /* A cell that is no number, with its line. */
+    memcpy(txt, b.b, b.n);
+    p = txt;
+    for (int l = 1; l < 14; l++) /* to line 14, the first of the data */
+        p = strchr(p, '\n') + 1;
+    p[5] = 'x';
+    tu_write(tu_path(dir, "u.uff"), txt);
+    refused(tu_path(dir, "u.ini"), "u.uff:14: column 1 is not a number", NULL);
+    /* Cut before the closing -1. */
+    memcpy(txt, b.b, b.n);
+    txt[b.n - 20] = '\0';
+    tu_write(tu_path(dir, "u.uff"), txt);
+    refused(tu_path(dir, "u.ini"), "no closing '-1'", NULL);
+    free(txt);
+    /* 58b: a byte count that is not the points', a file cut inside the data, an absurd count. */
+    b.n = 0;
+    put_uff58(&b, x, 20, 0.01, 4, 1, "a", false);
+    bytes c = {0};
+    put(&c, b.b, b.n);
+    char *q = find_bytes(c.b, c.n, "         160", 12);
+    assert_non_null(q);
+    memcpy(q, "         168", 12);
+    write_bytes(tu_path(dir, "u.uff"), &c);
+    refused(tu_path(dir, "u.ini"), "u.uff:2: 58b header says 168 bytes", "take 160");
+    c.n = b.n - 60;
+    memcpy(c.b, b.b, c.n);
+    write_bytes(tu_path(dir, "u.uff"), &c);
+    refused(tu_path(dir, "u.ini"), "but the file ends at", "truncated");
+    memcpy(c.b, b.b, b.n);
+    c.n = b.n;
+    q = find_bytes(c.b, c.n, "        20         1", 20);
+    assert_non_null(q);
+    memcpy(q, "9999999999", 10);
+    write_bytes(tu_path(dir, "u.uff"), &c);
+    refused(tu_path(dir, "u.ini"), "u.uff:2: 58b header says 160 bytes", "9999999999 points");
+    /* Not a universal file. */
+    tu_write(tu_path(dir, "u.uff"), "hello\n");
+    refused(tu_path(dir, "u.ini"), "u.uff:1: a universal file's datasets start", NULL);
+    free(b.b);
+    free(c.b);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -500,6 +713,9 @@ main(void)
         cmocka_unit_test(test_tdms_files_of_labview_and_daqmx_read_their_established_values),
         cmocka_unit_test(test_known_tones_read_the_same_through_tdms_as_through_wav),
         cmocka_unit_test(test_bad_tdms_is_refused_naming_the_file_and_offset),
+        cmocka_unit_test(test_uff_files_of_catman_and_pyuff_read_their_established_values),
+        cmocka_unit_test(test_known_tones_read_the_same_through_uff58_as_through_wav),
+        cmocka_unit_test(test_bad_uff_is_refused_naming_the_file_and_line_or_byte),
     };
     return cmocka_run_group_tests_name("formats", tests, NULL, NULL);
 }

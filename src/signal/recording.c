@@ -29,7 +29,7 @@
 
 const gr_key_spec gr_recording_schema[] = {
     {"recording", "file", GR_KEY_TEXT, REQ, 0, 0, NULL,
-     "the recording file, relative to this sidecar (WAV, FLAC, W64, RF64, AIFF, CSV/TXT, TDMS)"},
+     "the recording file, relative to this sidecar (WAV, FLAC, W64, RF64, AIFF, CSV/TXT, TDMS, UFF)"},
     {"recording", "provenance", GR_KEY_CHOICE, REQ, 0, 0, "measured|synthetic",
      "measured on a rig, or synthetic (made by a program)"},
     {"recording", "source", GR_KEY_TEXT, REQ, 0, 0, NULL,
@@ -106,6 +106,8 @@ open_source(const gr_recording *r)
                         r->variable[0] ? r->variable : NULL, r->group[0] ? r->group : NULL};
     if (gr_source_is_tdms(r->path))
         return gr_tdms_source_open(r->path, &o);
+    if (gr_source_is_uff(r->path))
+        return gr_uff_source_open(r->path, &o);
     return gr_source_is_text(r->path) ? gr_text_source_open(r->path, &o)
                                       : gr_sndfile_source_open(r->path);
 }

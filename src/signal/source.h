@@ -4,7 +4,8 @@
  * channel (column), interleaved, as doubles. Integer PCM arrives normalised to +-1 by
  * libsndfile (an integer q of a b-bit file reads q / 2^(b-1)), floats and text as stored.
  * recording.c picks the channels the sidecar names and applies their calibration.
- * Backends: sndfile_io.c (the one file that includes <sndfile.h>), text_io.c, tdms_io.c.
+ * Backends: sndfile_io.c (the one file that includes <sndfile.h>), text_io.c, tdms_io.c,
+ * uff_io.c.
  * Not a public header: nothing outside src/signal includes it.
  */
 #ifndef GEARRIG_SIGNAL_SOURCE_H
@@ -68,6 +69,10 @@ gr_source *gr_text_source_open(const char *path, const gr_source_opts *opts);
 /* NI TDMS (tdms_io.c): the numeric channels of one group. */
 gr_source *gr_tdms_source_open(const char *path, const gr_source_opts *opts);
 bool gr_source_is_tdms(const char *path); /* by the extension .tdms */
+
+/* Universal file dataset 58 / 58b (uff_io.c): each time response a channel. */
+gr_source *gr_uff_source_open(const char *path, const gr_source_opts *opts);
+bool gr_source_is_uff(const char *path); /* by the extension .uff or .unv */
 
 /* True when the path names a text export (.csv, .txt, .tsv, .dat), by its extension. */
 bool gr_source_is_text(const char *path);
