@@ -1,5 +1,5 @@
 /* tests/test_formats.c: the binary and exchange formats rigs export (NI TDMS), read through
- * the one recording reader: NI TDMS and UFF dataset 58.
+ * the one recording reader: NI TDMS, UFF dataset 58 and MATLAB MAT.
  *
  * References, none of them this code's output:
  * - tests/data/tdms/: four files of npTDMS's test data (LGPL-3.0, PROVENANCE.md there),
@@ -11,6 +11,9 @@
  * - tests/data/uff/: three files of pyuff's test data (MIT), their contents established by
  *   a standalone parser of the dataset-58 layout; UFF files written here from the record
  *   layout, ASCII and 58b in both byte orders;
+ * - tests/data/mat/: scipy's and matio's MAT test files (BSD), contents established with
+ *   scipy.io.loadmat and h5py; v5 files written here from MathWorks' "MAT-File Format"
+ *   (a matrix and a struct);
  * - the known-answer tones (tests/test_ingest.c): 0.7 at 374.93 Hz and 1.1 at 749.86 Hz
  *   stored as f32 must read the very digits the float WAV gives.
  */
@@ -706,6 +709,193 @@ test_bad_uff_is_refused_naming_the_file_and_line_or_byte(void **state)
     tu_rmdir(dir);
 }
 
+/* ---- MATLAB MAT ---- */
+
+static void
+test_mat_files_of_scipy_and_matio_read_their_established_values(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    gr_recording rec;
+    /* v5 and v7 (compressed): testdouble = 0:pi/4:2*pi, a row vector: one channel. */
+    const char *td[2] = {"mat/testdouble_6.5.1_GLNX86.mat", "mat/testdouble_7.4_GLNX86.mat"};
+    for (int k = 0; k < 2; k++) {
+        write_sidecar(tu_path(dir, "a.ini"), fixture(td[k]), "fs_hz = 100", 1);
+        double *x = read_all(tu_path(dir, "a.ini"), &rec);
+        assert_int_equal(rec.frames, 9);
+        assert_int_equal(rec.file_channels, 1);
+        for (int i = 0; i < 9; i++)
+            assert_true(fabs(x[i] - i * 0.7853981633974483) <= 1e-15 * (i + 1));
+        free(x);
+    }
+    /* v7, stored as uint8 and widened: 3 samples of 5 channels (columns). */
+    write_sidecar(tu_path(dir, "b.ini"), fixture("mat/testmatrix_7.4_GLNX86.mat"), "fs_hz = 100",
+                  5);
+    double *x = read_all(tu_path(dir, "b.ini"), &rec);
+    static const double m[3][5] = {{1, 2, 3, 4, 5}, {2, 0, 0, 0, 0}, {3, 0, 0, 0, 0}};
+    assert_int_equal(rec.frames, 3);
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 5; c++)
+            assert_true(x[r * 5 + c] == m[r][c]);
+    free(x);
+    /* v7.3 (HDF5): 5 x 10 of 1..50 column-major, as double, single and int16. */
+    write_sidecar(tu_path(dir, "c.ini"), fixture("mat/test_file_hdf5.mat"), "fs_hz = 100", 10);
+    refused(tu_path(dir, "c.ini"), "more than one variable", "variable = ");
+    const char *vars[3] = {"d", "s", "i16"};
+    for (int k = 0; k < 3; k++) {
+        char extra[64];
+        snprintf(extra, sizeof extra, "fs_hz = 100\nvariable = %s", vars[k]);
+        write_sidecar(tu_path(dir, "c.ini"), fixture("mat/test_file_hdf5.mat"), extra, 10);
+        x = read_all(tu_path(dir, "c.ini"), &rec);
+        assert_int_equal(rec.frames, 5);
+        assert_int_equal(rec.file_channels, 10);
+        tu_assert_contains(rec.format, "v7.3");
+        for (int r = 0; r < 5; r++)
+            for (int c = 0; c < 10; c++)
+                assert_true(x[r * 10 + c] == r + 5 * c + 1);
+        free(x);
+    }
+    write_sidecar(tu_path(dir, "c.ini"), fixture("mat/test_file_hdf5.mat"),
+                  "fs_hz = 100\nvariable = nope", 1);
+    refused(tu_path(dir, "c.ini"), "no variable of that name", "'nope'");
+    write_sidecar(tu_path(dir, "c.ini"), fixture("mat/test_file_hdf5.mat"),
+                  "fs_hz = 100\nvariable = cell", 1);
+    refused(tu_path(dir, "c.ini"), "is not a real numeric matrix", "'cell'");
+    /* No rate in a MAT file: the sidecar must give one. */
+    write_sidecar(tu_path(dir, "a.ini"), fixture(td[0]), "", 1);
+    refused(tu_path(dir, "a.ini"), "fs_hz", NULL);
+    tu_rmdir(dir);
+}
+
+/* ---- a MAT v5 writer from MathWorks' "MAT-File Format" ---- */
+
+static void
+mat_element(bytes *o, uint32_t type, const void *p, size_t n)
+{
+    put_u32(o, type);
+    put_u32(o, (uint32_t)n);
+    put(o, p, n);
+    static const unsigned char pad[8] = {0};
+    put(o, pad, (8 - n % 8) % 8);
+}
+
+/* A miMATRIX of class double (6), or struct (2) holding sub, rows x cols, named name. */
+static void
+mat_matrix(bytes *o, const char *name, uint32_t rows, uint32_t cols, const double *col_major,
+           const bytes *sub)
+{
+    bytes e = {0};
+    uint32_t flags[2] = {sub ? 2u : 6u, 0};
+    mat_element(&e, 6, flags, 8); /* miUINT32 array flags */
+    int32_t dims[2] = {(int32_t)rows, (int32_t)cols};
+    mat_element(&e, 5, dims, 8); /* miINT32 dimensions */
+    mat_element(&e, 1, name, strlen(name)); /* miINT8 name */
+    if (sub)
+        put(&e, sub->b, sub->n);
+    else
+        mat_element(&e, 9, col_major, (size_t)rows * cols * 8); /* miDOUBLE */
+    put_u32(o, 14); /* miMATRIX */
+    put_u32(o, (uint32_t)e.n);
+    put(o, e.b, e.n);
+    free(e.b);
+}
+
+static void
+mat_header(bytes *o)
+{
+    char h[128];
+    memset(h, ' ', 116);
+    memcpy(h, "MATLAB 5.0 MAT-file, written by tests/test_formats.c", 52);
+    memset(h + 116, 0, 8);
+    h[124] = 0x00;
+    h[125] = 0x01; /* version 0x0100, little-endian */
+    h[126] = 'I';
+    h[127] = 'M';
+    put(o, h, 128);
+}
+
+static void
+test_known_tones_read_the_same_through_mat_as_through_wav(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    double *x = ka_signal();
+    ka_lines wav = ka_wav(dir, x);
+    /* A matrix Data: time, then x, then -x, a column each; time_column = 1 gives the rate. */
+    double *d = malloc(3 * KA_N * sizeof *d);
+    assert_non_null(d);
+    for (size_t i = 0; i < KA_N; i++) {
+        d[i] = (double)i / KA_FS;
+        d[KA_N + i] = x[i];
+        d[2 * KA_N + i] = -x[i];
+    }
+    bytes o = {0};
+    mat_header(&o);
+    mat_matrix(&o, "Other", 1, 1, d, NULL);
+    mat_matrix(&o, "Data", KA_N, 3, d, NULL);
+    write_bytes(tu_path(dir, "ka.mat"), &o);
+    write_sidecar(tu_path(dir, "m.ini"), "ka.mat", "variable = Data\ntime_column = 1", 2);
+    gr_recording rec;
+    double *y = read_all(tu_path(dir, "m.ini"), &rec);
+    assert_true(rec.fs_hz == KA_FS);
+    for (size_t i = 0; i < KA_N; i++)
+        assert_true(y[2 * i] == x[i] && y[2 * i + 1] == -x[i]);
+    free(y);
+    ka_same(wav, ka_analyse(tu_path(dir, "m.ini"), 0), "MAT matrix");
+    /* A struct of channel vectors: rec.a (a row) and rec.b (a column). */
+    bytes sub = {0}, fields = {0};
+    put_u32(&sub, 4u << 16 | 5u); /* field name length: a small data element, as MATLAB */
+    put_u32(&sub, 32);            /* writes it (libmatio reads it only in that form) */
+    char names[64] = {0};
+    strcpy(names, "b");
+    strcpy(names + 32, "a");
+    mat_element(&sub, 1, names, 64);
+    mat_matrix(&fields, "", KA_N, 1, d + 2 * KA_N, NULL);
+    mat_matrix(&fields, "", 1, KA_N, d + KA_N, NULL);
+    put(&sub, fields.b, fields.n);
+    o.n = 0;
+    mat_header(&o);
+    mat_matrix(&o, "rec", 1, 1, NULL, &sub);
+    write_bytes(tu_path(dir, "ks.mat"), &o);
+    write_sidecar(tu_path(dir, "s.ini"), "ks.mat", "fs_hz = 4096", 2);
+    y = read_all(tu_path(dir, "s.ini"), &rec);
+    for (size_t i = 0; i < KA_N; i++)
+        assert_true(y[2 * i] == -x[i] && y[2 * i + 1] == x[i]);
+    free(y);
+    ka_lines st = ka_analyse(tu_path(dir, "s.ini"), 1);
+    ka_same(wav, st, "MAT struct");
+    /* A header that claims far more than the file holds. */
+    bytes lie = {0};
+    mat_header(&lie);
+    mat_matrix(&lie, "Data", 300, 3, d, NULL);
+    int32_t huge[2] = {2000000000, 1000}; /* header 128, tag 8, flags 16, dims' tag 8 */
+    memcpy(lie.b + 160, huge, 8);
+    write_bytes(tu_path(dir, "lie.mat"), &lie);
+    write_sidecar(tu_path(dir, "l.ini"), "lie.mat", "fs_hz = 4096", 1);
+    refused(tu_path(dir, "l.ini"), "lie.mat: variable 'Data' claims 2000000000000 elements", NULL);
+    /* Cut anywhere: refused, never read short. */
+    write_sidecar(tu_path(dir, "c.ini"), "cut.mat", "fs_hz = 4096\nvariable = Data", 1);
+    bytes cut = {0};
+    put(&cut, o.b, o.n);
+    o.n = 0;
+    mat_header(&o);
+    mat_matrix(&o, "Data", 300, 3, d, NULL);
+    for (size_t n = 0; n < o.n; n += 97) {
+        cut.n = 0;
+        put(&cut, o.b, n);
+        write_bytes(tu_path(dir, "cut.mat"), &cut);
+        refused(tu_path(dir, "c.ini"), "cut.mat", NULL);
+    }
+    free(lie.b);
+    free(cut.b);
+    free(sub.b);
+    free(fields.b);
+    free(o.b);
+    free(d);
+    free(x);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -716,6 +906,8 @@ main(void)
         cmocka_unit_test(test_uff_files_of_catman_and_pyuff_read_their_established_values),
         cmocka_unit_test(test_known_tones_read_the_same_through_uff58_as_through_wav),
         cmocka_unit_test(test_bad_uff_is_refused_naming_the_file_and_line_or_byte),
+        cmocka_unit_test(test_mat_files_of_scipy_and_matio_read_their_established_values),
+        cmocka_unit_test(test_known_tones_read_the_same_through_mat_as_through_wav),
     };
     return cmocka_run_group_tests_name("formats", tests, NULL, NULL);
 }

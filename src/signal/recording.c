@@ -29,7 +29,7 @@
 
 const gr_key_spec gr_recording_schema[] = {
     {"recording", "file", GR_KEY_TEXT, REQ, 0, 0, NULL,
-     "the recording file, relative to this sidecar (WAV, FLAC, W64, RF64, AIFF, CSV/TXT, TDMS, UFF)"},
+     "the recording file, relative to this sidecar (WAV, FLAC, W64, RF64, AIFF, CSV/TXT, TDMS, UFF, MAT)"},
     {"recording", "provenance", GR_KEY_CHOICE, REQ, 0, 0, "measured|synthetic",
      "measured on a rig, or synthetic (made by a program)"},
     {"recording", "source", GR_KEY_TEXT, REQ, 0, 0, NULL,
@@ -38,9 +38,11 @@ const gr_key_spec gr_recording_schema[] = {
     {"recording", "fs_hz", GR_KEY_REAL, OPEN_LO, 0, 1e7, NULL,
      "sample rate [Hz]: required for text without a time column, else checked against the file"},
     {"recording", "time_column", GR_KEY_TEXT, 0, 0, 0, NULL,
-     "text: the time column, 1-based or as the header writes it; none: no column is time"},
+     "text/MAT: the time column (MAT: matrix column or struct field), 1-based or by name; none"},
     {"recording", "group", GR_KEY_TEXT, 0, 0, 0, NULL,
      "TDMS: the group whose channels are the recording's (default: the only one with data)"},
+    {"recording", "variable", GR_KEY_TEXT, 0, 0, 0, NULL,
+     "MAT: the variable that holds the channels (default: the only numeric or struct one)"},
     {"recording", "gear", GR_KEY_TEXT, 0, 0, 0, NULL,
      "gear config of the pair (relative to this sidecar); needs condition"},
     {"recording", "condition", GR_KEY_TEXT, 0, 0, 0, NULL,
@@ -108,6 +110,8 @@ open_source(const gr_recording *r)
         return gr_tdms_source_open(r->path, &o);
     if (gr_source_is_uff(r->path))
         return gr_uff_source_open(r->path, &o);
+    if (gr_source_is_mat(r->path))
+        return gr_mat_source_open(r->path, &o);
     return gr_source_is_text(r->path) ? gr_text_source_open(r->path, &o)
                                       : gr_sndfile_source_open(r->path);
 }
@@ -196,6 +200,8 @@ read_sidecar(const gr_config *c, gr_recording *r)
         gr_config_real(c, "recording", "fs_hz", &r->fs_given_hz);
     if (gr_config_has(c, "recording", "group"))
         copy_text(c, "recording", "group", r->group, sizeof r->group);
+    if (gr_config_has(c, "recording", "variable"))
+        copy_text(c, "recording", "variable", r->variable, sizeof r->variable);
     int wl = gr_config_line(c, "recording", r->fs_given_hz > 0 ? "fs_hz" : "time_column");
     if (wl > 0)
         snprintf(r->opts_where, sizeof r->opts_where, "%s:%d", path, wl);

@@ -5,7 +5,7 @@
  * libsndfile (an integer q of a b-bit file reads q / 2^(b-1)), floats and text as stored.
  * recording.c picks the channels the sidecar names and applies their calibration.
  * Backends: sndfile_io.c (the one file that includes <sndfile.h>), text_io.c, tdms_io.c,
- * uff_io.c.
+ * uff_io.c, mat_io.c (the one that includes <matio.h>).
  * Not a public header: nothing outside src/signal includes it.
  */
 #ifndef GEARRIG_SIGNAL_SOURCE_H
@@ -73,6 +73,11 @@ bool gr_source_is_tdms(const char *path); /* by the extension .tdms */
 /* Universal file dataset 58 / 58b (uff_io.c): each time response a channel. */
 gr_source *gr_uff_source_open(const char *path, const gr_source_opts *opts);
 bool gr_source_is_uff(const char *path); /* by the extension .uff or .unv */
+
+/* MATLAB MAT v5/v7/v7.3 (mat_io.c, the one file that includes <matio.h>): a matrix (a
+ * channel a column) or a struct (a channel a field). */
+gr_source *gr_mat_source_open(const char *path, const gr_source_opts *opts);
+bool gr_source_is_mat(const char *path); /* by the extension .mat */
 
 /* True when the path names a text export (.csv, .txt, .tsv, .dat), by its extension. */
 bool gr_source_is_text(const char *path);

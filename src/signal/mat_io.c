@@ -1,0 +1,431 @@
+/* src/signal/mat_io.c: MATLAB MAT files, v5 (with v7 compression) and v7.3 (HDF5), through
+ * libmatio (the one file that includes <matio.h>).
+ *
+ * What is a recording in a MAT file: the variable the sidecar names (`variable = Data`), or
+ * the only numeric or struct variable there is. A real numeric matrix holds its samples
+ * down the rows and one channel a column (a row vector 1 x N is one channel of N samples,
+ * as MATLAB's `x = sin(t)` writes it); a struct holds one channel a field, each a real
+ * numeric vector of the same length, in field order. Classes other than double (single,
+ * integers, logical) are widened to double; MATLAB narrows the storage of a double matrix
+ * to the smallest integer type that holds it (testmatrix_7.4_GLNX86.mat stores uint8), and
+ * libmatio widens it back. Complex, sparse, cell and character data are refused.
+ *
+ * A MAT file states no rate: the sidecar's fs_hz, or a time channel named by time_column
+ * (a column of the matrix, or a field by its number or name) whose steps are checked at half
+ * a sample, as a text file's are. The variable is read whole with Mat_VarRead (a MAT file
+ * is read whole by MATLAB too), after its dimensions were checked against the file's size:
+ * a header claiming 10^12 elements in a 300-byte file is refused before any allocation.
+ * libmatio's own messages are caught (Mat_LogInitFunc) and become the error's text.
+ */
+#include "source.h"
+
+#include "gearrig/alloc.h"
+#include "gearrig/error.h"
+#include "gearrig/recording.h"
+
+#include <matio.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+
+#define MAT_NAME_MAX 64
+/* Elements a variable may claim per byte of file: zlib inflates at most about 1032:1. */
+#define MAT_MAX_RATIO 1100
+
+typedef struct {
+    gr_source base;
+    char *path;
+    double *x;            /* frames x channels, row-major (interleaved) */
+    long long frames, next;
+    int nch;
+    char (*names)[MAT_NAME_MAX];
+    const char **name_ptr, **unit_ptr;
+} mat_source;
+
+static _Thread_local char mat_message[256];
+
+static void
+mat_log(int level, char *message)
+{
+    (void)level;
+    snprintf(mat_message, sizeof mat_message, "%s", message ? message : "");
+}
+
+bool
+gr_source_is_mat(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    return dot && strcasecmp(dot, ".mat") == 0;
+}
+
+static bool
+numeric_class(enum matio_classes c)
+{
+    return c == MAT_C_DOUBLE || c == MAT_C_SINGLE || (c >= MAT_C_INT8 && c <= MAT_C_UINT64);
+}
+
+/* Element i of a real numeric variable's data, as a double. */
+static double
+element(const matvar_t *v, size_t i)
+{
+    const void *d = v->data;
+    switch (v->class_type) {
+    case MAT_C_DOUBLE: return ((const double *)d)[i];
+    case MAT_C_SINGLE: return ((const float *)d)[i];
+    case MAT_C_INT8: return ((const int8_t *)d)[i];
+    case MAT_C_UINT8: return ((const uint8_t *)d)[i];
+    case MAT_C_INT16: return ((const int16_t *)d)[i];
+    case MAT_C_UINT16: return ((const uint16_t *)d)[i];
+    case MAT_C_INT32: return ((const int32_t *)d)[i];
+    case MAT_C_UINT32: return ((const uint32_t *)d)[i];
+    case MAT_C_INT64: return (double)((const int64_t *)d)[i];
+    default: return (double)((const uint64_t *)d)[i];
+    }
+}
+
+/* The element count a variable's dimensions claim; 0 on overflow. */
+static size_t
+elements(const matvar_t *v)
+{
+    size_t n = 1;
+    for (int i = 0; i < v->rank; i++) {
+        if (v->dims[i] && n > SIZE_MAX / v->dims[i])
+            return 0;
+        n *= v->dims[i];
+    }
+    return n;
+}
+
+static int
+check_numeric(const char *path, const char *what, const matvar_t *v)
+{
+    if (!numeric_class(v->class_type) || v->isComplex || v->rank != 2 || !v->data)
+        return gr_error(GR_EFORMAT, "%s: %s is not a real numeric matrix (%s%d-D, class %d): "
+                        "'%s'", path, what, v->isComplex ? "complex, " : "", v->rank,
+                        (int)v->class_type, v->name ? v->name : "?");
+    int want = v->class_type == MAT_C_DOUBLE || v->class_type == MAT_C_INT64
+                       || v->class_type == MAT_C_UINT64 ? 8
+               : v->class_type == MAT_C_SINGLE || v->class_type == MAT_C_INT32
+                       || v->class_type == MAT_C_UINT32 ? 4
+               : v->class_type == MAT_C_INT16 || v->class_type == MAT_C_UINT16 ? 2 : 1;
+    if (v->data_size != want)
+        return gr_error(GR_EFORMAT, "%s: %s holds %d-byte elements for its class: '%s'", path,
+                        what, v->data_size, v->name ? v->name : "?");
+    return GR_OK;
+}
+
+/* Channels from a matrix (columns) or a struct (fields) into m->x. */
+static int
+take_matrix(mat_source *m, const matvar_t *v)
+{
+    int rc = check_numeric(m->path, "the variable", v);
+    if (rc != GR_OK)
+        return rc;
+    size_t rows = v->dims[0], cols = v->dims[1];
+    bool row_vector = rows == 1;
+    size_t frames = row_vector ? cols : rows, nch = row_vector ? 1 : cols;
+    if (!frames || !nch || nch > 4096)
+        return gr_error(GR_EFORMAT, "%s: variable '%s' is %zu x %zu: no samples, or more than "
+                        "4096 columns", m->path, v->name, rows, cols);
+    if (!(m->x = gr_malloc(frames * nch * sizeof *m->x)))
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", m->path);
+    /* Column-major: element (r, c) at r + c rows. */
+    for (size_t c = 0; c < nch; c++)
+        for (size_t r = 0; r < frames; r++)
+            m->x[r * nch + c] = element(v, row_vector ? r : r + c * rows);
+    m->frames = (long long)frames;
+    m->nch = (int)nch;
+    if (!(m->names = gr_calloc(nch, sizeof *m->names)))
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", m->path);
+    for (size_t c = 0; c < nch; c++)
+        snprintf(m->names[c], MAT_NAME_MAX, "%.40s(:,%zu)", v->name, c + 1);
+    return GR_OK;
+}
+
+static int
+take_struct(mat_source *m, matvar_t *v)
+{
+    unsigned nf = Mat_VarGetNumberOfFields(v);
+    char *const *fn = Mat_VarGetStructFieldnames(v);
+    if (elements(v) != 1 || nf == 0 || !fn)
+        return gr_error(GR_EFORMAT, "%s: struct '%s' must be 1 x 1 with fields (one a channel)",
+                        m->path, v->name);
+    size_t frames = 0;
+    for (unsigned f = 0; f < nf; f++) {
+        matvar_t *fv = Mat_VarGetStructFieldByIndex(v, f, 0);
+        char what[MAT_NAME_MAX + 16];
+        snprintf(what, sizeof what, "field '%.40s'", fn[f]);
+        int rc = fv ? check_numeric(m->path, what, fv)
+                    : gr_error(GR_EFORMAT, "%s: struct '%s' field %u is missing", m->path, v->name,
+                               f + 1);
+        if (rc != GR_OK)
+            return rc;
+        size_t n = elements(fv);
+        if (fv->dims[0] != 1 && fv->dims[1] != 1)
+            return gr_error(GR_EFORMAT, "%s: field '%s' of '%s' is %zu x %zu, not a vector",
+                            m->path, fn[f], v->name, fv->dims[0], fv->dims[1]);
+        if (f == 0)
+            frames = n;
+        else if (n != frames)
+            return gr_error(GR_EFORMAT, "%s: field '%s' of '%s' has %zu samples, the first field "
+                            "'%s' %zu", m->path, fn[f], v->name, n, fn[0], frames);
+    }
+    if (!frames || nf > 4096)
+        return gr_error(GR_EFORMAT, "%s: struct '%s' has no samples or more than 4096 fields",
+                        m->path, v->name);
+    if (!(m->x = gr_malloc(frames * nf * sizeof *m->x)) || !(m->names = gr_calloc(nf, sizeof
+                                                                                   *m->names)))
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", m->path);
+    for (unsigned f = 0; f < nf; f++) {
+        matvar_t *fv = Mat_VarGetStructFieldByIndex(v, f, 0);
+        for (size_t r = 0; r < frames; r++)
+            m->x[r * nf + f] = element(fv, r);
+        snprintf(m->names[f], MAT_NAME_MAX, "%s", fn[f]);
+    }
+    m->frames = (long long)frames;
+    m->nch = (int)nf;
+    return GR_OK;
+}
+
+/* The time channel the sidecar names: its rate, checked at half a sample, and taken out of
+ * the channels. */
+static int
+take_time(mat_source *m, const gr_source_opts *o, double *fs_hz)
+{
+    int tc = -1;
+    if (o->time_column > 0) {
+        if (o->time_column > m->nch)
+            return gr_error(GR_EINVAL, "%s: time_column = %d, but '%s' has %d channels",
+                            o->where ? o->where : m->path, o->time_column, m->path, m->nch);
+        tc = o->time_column - 1;
+    } else if (o->time_name) {
+        for (int c = 0; c < m->nch && tc < 0; c++)
+            if (strcmp(m->names[c], o->time_name) == 0)
+                tc = c;
+        if (tc < 0)
+            return gr_error(GR_EINVAL, "%s: time_column names no field of '%s': '%s'",
+                            o->where ? o->where : m->path, m->path, o->time_name);
+    }
+    if (tc < 0)
+        return GR_OK;
+    if (m->nch < 2 || m->frames < 2)
+        return gr_error(GR_EFORMAT, "%s: a time channel needs another channel and two samples",
+                        m->path);
+    int n = m->nch;
+    double t0 = m->x[tc], t1 = m->x[(size_t)(m->frames - 1) * (size_t)n + (size_t)tc];
+    double fs = o->fs_hz > 0 ? o->fs_hz : (double)(m->frames - 1) / (t1 - t0);
+    if (!(fs > 0) || !isfinite(fs))
+        return gr_error(GR_EFORMAT, "%s: the time channel does not increase", m->path);
+    if (o->fs_hz <= 0 && fabs(fs - nearbyint(fs)) <= 1e-9 * fs)
+        fs = nearbyint(fs);
+    for (long long i = 0; i < m->frames; i++) {
+        double t = m->x[(size_t)i * (size_t)n + (size_t)tc], expect = t0 + (double)i / fs;
+        if (fabs(t - expect) > 0.5 / fs)
+            return gr_error(GR_EFORMAT, "%s: sample %lld: time %.9g s is %.3g samples off the "
+                            "grid of %.9g Hz: a dropped or repeated sample?", m->path, i + 1, t,
+                            (t - expect) * fs, fs);
+    }
+    /* Drop the time column in place. */
+    for (long long i = 0; i < m->frames; i++)
+        for (int c = 0, k = 0; c < n; c++)
+            if (c != tc)
+                m->x[(size_t)i * (size_t)(n - 1) + (size_t)k++] = m->x[(size_t)i * (size_t)n
+                                                                        + (size_t)c];
+    memmove(m->names[tc], m->names[tc + 1], (size_t)(n - 1 - tc) * sizeof *m->names);
+    m->nch = n - 1;
+    *fs_hz = fs;
+    return GR_OK;
+}
+
+static int
+mat_read(gr_source *base, double *buf, size_t max, size_t *got)
+{
+    mat_source *m = (mat_source *)base;
+    size_t n = (size_t)(m->frames - m->next) < max ? (size_t)(m->frames - m->next) : max;
+    size_t nd = (size_t)m->nch;
+    const double *src = m->x + (size_t)m->next * nd;
+    for (size_t i = 0; i < n * nd; i++) {
+        size_t c = i % nd;
+        if (!isfinite(src[i]) || (base->scale && base->scale[c] != 0
+                                  && !(fabs(src[i] * base->scale[c]) <= GR_REC_SAMPLE_MAX_ABS)))
+            return gr_error(GR_EFORMAT, "%s: channel %zu ('%s') sample %lld is %s: '%.17g'",
+                            m->path, c + 1, m->names[c], m->next + (long long)(i / nd) + 1,
+                            isfinite(src[i]) ? "beyond any accelerometer's range after its "
+                                               "scale" : "not finite", src[i]);
+    }
+    memcpy(buf, src, n * nd * sizeof *buf);
+    m->next += (long long)n;
+    *got = n;
+    return GR_OK;
+}
+
+static void
+mat_close(gr_source *base)
+{
+    mat_source *m = (mat_source *)base;
+    if (!m)
+        return;
+    free(m->x);
+    free(m->names);
+    free(m->name_ptr);
+    free(m->unit_ptr);
+    free(m->path);
+    free(m);
+}
+
+/* A v5 file's top-level elements must each fit in the file: libmatio reads a variable cut
+ * short without a word (the rest of it comes back as zeros). A v7.3 file is HDF5, whose
+ * library checks its own extents. */
+static int
+check_v5_extent(const char *path, uint64_t size)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char h[128];
+    if (!f)
+        return gr_error(GR_EIO, "cannot open recording (%s): '%s'", strerror(errno), path);
+    int rc = GR_OK;
+    if (fread(h, 1, 128, f) == 128 && h[124] + 256 * h[125] == 0x0100 && h[126] == 'I'
+        && h[127] == 'M') {
+        uint64_t at = 128;
+        unsigned char t[8];
+        while (rc == GR_OK && at < size) {
+            if (size - at < 8 || fseeko(f, (off_t)at, SEEK_SET) != 0 || fread(t, 1, 8, f) != 8) {
+                rc = gr_error(GR_EFORMAT, "%s: element at byte %llu cut short: truncated", path,
+                              (unsigned long long)at);
+                break;
+            }
+            uint32_t type = (uint32_t)t[0] | (uint32_t)t[1] << 8 | (uint32_t)t[2] << 16
+                            | (uint32_t)t[3] << 24;
+            uint64_t n = (uint32_t)t[4] | (uint32_t)t[5] << 8 | (uint32_t)t[6] << 16
+                         | (uint64_t)t[7] << 24;
+            if (type >> 16) /* a small data element: its data in the tag */
+                n = 0;
+            if (n > size - at - 8)
+                rc = gr_error(GR_EFORMAT, "%s: element at byte %llu says %llu bytes, but the file "
+                              "ends %llu bytes after its tag: truncated", path,
+                              (unsigned long long)at, (unsigned long long)n,
+                              (unsigned long long)(size - at - 8));
+            at += 8 + n + (type == 15 ? 0 : (8 - n % 8) % 8); /* miCOMPRESSED is not padded */
+        }
+    }
+    fclose(f);
+    return rc;
+}
+
+/* The variable to read: the named one, or the only numeric or struct one. */
+static matvar_t *
+find_variable(mat_t *mat, const char *path, const char *want, int *rc)
+{
+    matvar_t *v, *found = NULL;
+    *rc = GR_OK;
+    while ((v = Mat_VarReadNextInfo(mat)) != NULL) {
+        bool usable = numeric_class(v->class_type) || v->class_type == MAT_C_STRUCT;
+        if (want ? v->name && strcmp(v->name, want) == 0 : usable) {
+            if (found && !want) {
+                *rc = gr_error(GR_EINVAL, "%s: more than one variable could be the recording "
+                               "('%s', '%s'): name one with variable = in [recording]: '%s'",
+                               path, found->name, v->name, path);
+                Mat_VarFree(v);
+                Mat_VarFree(found);
+                return NULL;
+            }
+            if (found)
+                Mat_VarFree(found);
+            found = v;
+            if (want)
+                break;
+        } else
+            Mat_VarFree(v);
+    }
+    if (!found)
+        *rc = want ? gr_error(GR_EINVAL, "%s: no variable of that name: '%s'", path, want)
+                   : gr_error(GR_EFORMAT, "%s: no numeric or struct variable%s%s", path,
+                              mat_message[0] ? " (libmatio: " : "",
+                              mat_message[0] ? mat_message : "");
+    if (found && mat_message[0] && !want)
+        mat_message[0] = '\0';
+    return found;
+}
+
+gr_source *
+gr_mat_source_open(const char *path, const gr_source_opts *opts)
+{
+    static const gr_source_opts none = {0, NULL, 0, NULL, NULL, NULL};
+    const gr_source_opts *o = opts ? opts : &none;
+    mat_source *m = gr_calloc(1, sizeof *m);
+    if (!m || !(m->path = gr_strdup(path))) {
+        free(m);
+        gr_error(GR_ENOMEM, "out of memory: '%s'", path);
+        return NULL;
+    }
+    m->base.read = mat_read;
+    m->base.close = mat_close;
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        gr_error(GR_EIO, "cannot open recording (%s): '%s'", strerror(errno), path);
+        mat_close(&m->base);
+        return NULL;
+    }
+    if (check_v5_extent(path, (uint64_t)st.st_size) != GR_OK) {
+        mat_close(&m->base);
+        return NULL;
+    }
+    Mat_LogInitFunc("gearrig", mat_log);
+    mat_message[0] = '\0';
+    mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
+    if (!mat) {
+        gr_error(GR_EFORMAT, "%s: not a MAT file libmatio can read%s%s%s", path,
+                 mat_message[0] ? " (" : "", mat_message, mat_message[0] ? ")" : "");
+        mat_close(&m->base);
+        return NULL;
+    }
+    int rc;
+    matvar_t *info = find_variable(mat, path, o->variable, &rc);
+    matvar_t *v = NULL;
+    if (info) {
+        size_t n = elements(info);
+        /* Before any allocation: what the header claims against what the file can hold. */
+        if (info->class_type != MAT_C_STRUCT
+            && (n == 0 || n / MAT_MAX_RATIO > (size_t)st.st_size))
+            rc = gr_error(GR_EFORMAT, "%s: variable '%s' claims %zu elements in a file of %lld "
+                          "bytes", path, info->name, n, (long long)st.st_size);
+        else if (!(v = Mat_VarRead(mat, info->name)))
+            rc = gr_error(GR_EFORMAT, "%s: variable '%s' cannot be read%s%s%s: truncated?", path,
+                          info->name, mat_message[0] ? " (libmatio: " : "", mat_message,
+                          mat_message[0] ? ")" : "");
+    }
+    if (rc == GR_OK)
+        rc = v->class_type == MAT_C_STRUCT ? take_struct(m, v) : take_matrix(m, v);
+    double fs = 0;
+    if (rc == GR_OK)
+        rc = take_time(m, o, &fs);
+    enum mat_ft ver = Mat_GetVersion(mat);
+    Mat_VarFree(v);
+    Mat_VarFree(info);
+    Mat_Close(mat);
+    if (rc == GR_OK && (!(m->name_ptr = gr_calloc((size_t)m->nch, sizeof *m->name_ptr))
+                        || !(m->unit_ptr = gr_calloc((size_t)m->nch, sizeof *m->unit_ptr))))
+        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", path);
+    if (rc != GR_OK) {
+        mat_close(&m->base);
+        return NULL;
+    }
+    for (int c = 0; c < m->nch; c++) {
+        m->name_ptr[c] = m->names[c];
+        m->unit_ptr[c] = "";
+    }
+    gr_source_info *gi = &m->base.info;
+    gi->channels = m->nch;
+    gi->frames = m->frames;
+    gi->fs_hz = fs > 0 ? fs : o->fs_hz;
+    gi->names = m->name_ptr;
+    gi->units = m->unit_ptr;
+    snprintf(gi->format, sizeof gi->format, "MAT %s",
+             ver == MAT_FT_MAT73 ? "v7.3 (HDF5)" : ver == MAT_FT_MAT4 ? "v4" : "v5/v7");
+    return &m->base;
+}
