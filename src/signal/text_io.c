@@ -46,6 +46,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #define TEXT_BUF (4u << 20)      /* bytes read at a time */
 #define TEXT_LINE_MAX (1u << 20) /* longest line (4096 columns of 256 characters) */
@@ -62,7 +63,8 @@ typedef struct {
     gr_source base;
     FILE *f;
     char *path;
-    char *buf;            /* TEXT_BUF + 1 bytes */
+    char *buf;            /* buf_cap + 1 bytes */
+    size_t buf_cap;       /* TEXT_BUF, or the file's size + 1 when smaller */
     size_t beg, end;      /* unread bytes buf[beg, end) */
     bool eof;
     char *line;           /* the current line inside buf, NUL-terminated */
@@ -144,7 +146,16 @@ next_line(text_source *t, int *status)
         memmove(t->buf, t->buf + t->beg, t->end - t->beg);
         t->end -= t->beg;
         t->beg = 0;
-        size_t got = fread(t->buf + t->end, 1, TEXT_BUF - t->end, t->f);
+        if (t->end == t->buf_cap && t->buf_cap < TEXT_BUF) { /* the file grew since its stat */
+            char *p = gr_realloc(t->buf, TEXT_BUF + 1);
+            if (!p) {
+                *status = gr_error(GR_ENOMEM, "out of memory: '%s'", t->path);
+                return 0;
+            }
+            t->buf = p;
+            t->buf_cap = TEXT_BUF;
+        }
+        size_t got = fread(t->buf + t->end, 1, t->buf_cap - t->end, t->f);
         if (got == 0) {
             if (ferror(t->f)) {
                 *status = gr_error(GR_EIO, "%s: read error after line %ld", t->path, t->lineno);
@@ -800,8 +811,7 @@ alloc_tables(text_source *t)
     size_t n = TEXT_MAX_COLUMNS + 1;
     return (t->vals = gr_malloc(n * sizeof *t->vals)) && (t->fstart = gr_malloc(n * sizeof
                                                                                *t->fstart))
-           && (t->flen = gr_malloc(n * sizeof *t->flen))
-           && (t->buf = gr_malloc(TEXT_BUF + 1)) ? GR_OK : GR_ENOMEM;
+           && (t->flen = gr_malloc(n * sizeof *t->flen)) ? GR_OK : GR_ENOMEM;
 }
 
 /* Names, units and header texts of ncols columns, from the header fields in fstart/flen
@@ -849,8 +859,16 @@ gr_text_source_open(const char *path, const gr_source_opts *o)
     }
     t->base.read = text_read;
     t->base.close = text_close;
-    if (!(t->f = fopen(path, "rb"))) {
+    struct stat fst;
+    if (!(t->f = fopen(path, "rb")) || fstat(fileno(t->f), &fst) != 0) {
         gr_error(GR_EIO, "cannot open recording (%s): '%s'", strerror(errno), path);
+        text_close(&t->base);
+        return NULL;
+    }
+    /* A small file gets a small buffer (the fuzzer opens thousands a second). */
+    t->buf_cap = (uint64_t)fst.st_size < TEXT_BUF ? (size_t)fst.st_size + 1 : TEXT_BUF;
+    if (!(t->buf = gr_malloc(t->buf_cap + 1))) {
+        gr_error(GR_ENOMEM, "out of memory: '%s'", path);
         text_close(&t->base);
         return NULL;
     }
