@@ -469,6 +469,69 @@ test_reading_leaves_the_file_as_it_was(void **state)
     tu_rmdir(dir);
 }
 
+/* ---- shared calibration ---- */
+
+/* A sensor table beside the recordings' folder; channels name their sensor. References:
+ * 1 V at 100 mV/g is 10 g; 1 V at 10.2 mV/(m/s^2) is 1000 / 10.2 m/s^2, over 9.80665 in g. */
+static void
+test_channels_take_their_sensor_from_a_calibration_table(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    char sub[600];
+    snprintf(sub, sizeof sub, "%s/sensors", dir);
+    assert_int_equal(mkdir(sub, 0700), 0);
+    snprintf(sub, sizeof sub, "%s/rec", dir);
+    assert_int_equal(mkdir(sub, 0700), 0);
+    tu_write(tu_path(dir, "sensors/rig-a.ini"),
+             "[sensor.1]\nserial = 12345\nsensitivity_mV_per_g = 100\nunit = g\n"
+             "location = input-bearing-cover\ndirection = y\n"
+             "[sensor.2]\nserial = SN-777\nsensitivity_mV_per_m_s2 = 10.2\n"
+             "location = base\ndirection = z\n");
+    tu_write(tu_path(dir, "rec/v.csv"), "t [s];u1 [V];u2 [V];u3 [V]\n0;0,5;1;0,25\n0,01;-1;2;1\n"
+             "0,02;0,25;-0,5;3\n");
+    const char *chans =
+        "[channel.1]\nname = a\nsensor = 12345\n"
+        "[channel.2]\nname = b\nsensor = SN-777\nunit = g\n"
+        "[channel.3]\nname = c\nsensor = 12345\nlocation = output-bearing-cover\nscale = 2\n";
+    write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "calibration = ../sensors/rig-a.ini", chans);
+    gr_recording rec;
+    double *x = read_all(tu_path(dir, "rec/v.ini"), &rec);
+    assert_int_equal(rec.nch, 3);
+    assert_string_equal(rec.ch[0].location, "input-bearing-cover");
+    assert_string_equal(rec.ch[0].direction, "y");
+    assert_int_equal(rec.ch[0].unit, GR_UNIT_G);
+    assert_string_equal(rec.ch[1].location, "base");
+    assert_string_equal(rec.ch[1].direction, "z");
+    assert_int_equal(rec.ch[1].unit, GR_UNIT_G); /* the sidecar's unit over the table's */
+    assert_string_equal(rec.ch[2].location, "output-bearing-cover");
+    static const double u[3][3] = {{0.5, 1, 0.25}, {-1, 2, 1}, {0.25, -0.5, 3}};
+    for (int i = 0; i < 3; i++) {
+        assert_true(fabs(x[3 * i] - u[i][0] * 10.0) < 1e-12);
+        assert_true(fabs(x[3 * i + 1] - u[i][1] * 1000.0 / 10.2 / 9.80665) < 1e-12);
+        assert_true(x[3 * i + 2] == u[i][2] * 2.0);
+    }
+    free(x);
+    /* An unknown serial, no table, a duplicate serial, a channel with no location. */
+    write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "calibration = ../sensors/rig-a.ini",
+                  "[channel.1]\nname = a\nsensor = 999\n");
+    refused(tu_path(dir, "rec/v.ini"), "v.ini:10: [channel.1] names sensor 999", "rig-a.ini");
+    write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "", "[channel.1]\nname = a\nsensor = 1\n");
+    refused(tu_path(dir, "rec/v.ini"), "names no calibration table", NULL);
+    write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "calibration = ../sensors/none.ini",
+                  "[channel.1]\nname = a\nsensor = 1\n");
+    refused(tu_path(dir, "rec/v.ini"), "v.ini:7: cannot open the calibration table", "none.ini");
+    tu_write(tu_path(dir, "sensors/dup.ini"), "[sensor.1]\nserial = 5\nsensitivity_mV_per_g = 1\n"
+             "[sensor.2]\nserial = 5\nsensitivity_mV_per_g = 2\n");
+    write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "calibration = ../sensors/dup.ini",
+                  "[channel.1]\nname = a\nsensor = 5\nlocation = base\ndirection = x\n");
+    refused(tu_path(dir, "rec/v.ini"), "dup.ini:5: [sensor.2] has the serial of [sensor.1]", NULL);
+    write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "",
+                  "[channel.1]\nname = a\ndirection = x\nunit = g\nscale = 1\n");
+    refused(tu_path(dir, "rec/v.ini"), "[channel.1] needs location", NULL);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -483,6 +546,7 @@ main(void)
         cmocka_unit_test(test_a_file_of_4096_columns_reads_its_last_column),
         cmocka_unit_test(test_known_tones_read_the_same_through_text_as_through_wav),
         cmocka_unit_test(test_reading_leaves_the_file_as_it_was),
+        cmocka_unit_test(test_channels_take_their_sensor_from_a_calibration_table),
     };
     return cmocka_run_group_tests_name("ingest", tests, NULL, NULL);
 }

@@ -97,6 +97,12 @@ typedef struct {
 extern const gr_key_spec gr_recording_schema[];
 extern const size_t gr_recording_schema_len;
 
+/* The schema of a calibration table (a sidecar's calibration = names one): sections
+ * [sensor.N] with serial, sensitivity_mV_per_g or sensitivity_mV_per_m_s2, and optionally
+ * unit, location, direction, model, calibrated. */
+extern const gr_key_spec gr_sensor_schema[];
+extern const size_t gr_sensor_schema_len;
+
 /* Read the sidecar at path, check it against the schema and against its file (which is
  * opened and closed again: channels, rate, length, format). GR_OK, or an error whose
  * message names the sidecar and line, or the recording file (and its line for text). */

@@ -43,6 +43,8 @@ const gr_key_spec gr_recording_schema[] = {
      "TDMS: the group whose channels are the recording's (default: the only one with data)"},
     {"recording", "variable", GR_KEY_TEXT, 0, 0, 0, NULL,
      "MAT: the variable that holds the channels (default: the only numeric or struct one)"},
+    {"recording", "calibration", GR_KEY_TEXT, 0, 0, 0, NULL,
+     "a sensor table (relative to this sidecar) that channels name by sensor = SERIAL"},
     {"recording", "gear", GR_KEY_TEXT, 0, 0, 0, NULL,
      "gear config of the pair (relative to this sidecar); needs condition"},
     {"recording", "condition", GR_KEY_TEXT, 0, 0, 0, NULL,
@@ -52,10 +54,13 @@ const gr_key_spec gr_recording_schema[] = {
     {"recording", "speed_rpm", GR_KEY_REAL, OPEN_LO, 0, 1e6, NULL,
      "input (pinion) shaft speed [rpm], with pinion_teeth"},
     {"channel.*", "name", GR_KEY_TEXT, REQ, 0, 0, NULL, "the channel's name"},
-    {"channel.*", "location", GR_KEY_TEXT, REQ, 0, 0, NULL,
+    {"channel.*", "sensor", GR_KEY_TEXT, 0, 0, 0, NULL,
+     "serial of its sensor in the calibration table: location, direction, unit and "
+     "sensitivity from there unless given here"},
+    {"channel.*", "location", GR_KEY_TEXT, 0, 0, 0, NULL,
      "where the sensor sits: input-bearing-cover, output-bearing-cover, base, or free text"},
-    {"channel.*", "direction", GR_KEY_CHOICE, REQ, 0, 0, "x|y|z", "measuring direction"},
-    {"channel.*", "unit", GR_KEY_CHOICE, REQ, 0, 0, "m/s^2|g",
+    {"channel.*", "direction", GR_KEY_CHOICE, 0, 0, 0, "x|y|z", "measuring direction"},
+    {"channel.*", "unit", GR_KEY_CHOICE, 0, 0, 0, "m/s^2|g",
      "physical unit of the calibrated signal"},
     {"channel.*", "scale", GR_KEY_REAL, 0, -1e12, 1e12, NULL,
      "unit per file unit (integer PCM: the value at full scale; 1 for files in physical units)"},
@@ -66,6 +71,22 @@ const gr_key_spec gr_recording_schema[] = {
     {"channel.*", "skip", GR_KEY_CHOICE, 0, 0, 0, "no|yes", "yes: described but not analysed"},
 };
 const size_t gr_recording_schema_len = sizeof gr_recording_schema / sizeof gr_recording_schema[0];
+
+const gr_key_spec gr_sensor_schema[] = {
+    {"sensor.*", "serial", GR_KEY_TEXT, REQ, 0, 0, NULL,
+     "the sensor's serial number, as channels name it (sensor = ...)"},
+    {"sensor.*", "sensitivity_mV_per_g", GR_KEY_REAL, OPEN_LO, 0, 1e6, NULL,
+     "its sensitivity [mV/g] (or sensitivity_mV_per_m_s2)"},
+    {"sensor.*", "sensitivity_mV_per_m_s2", GR_KEY_REAL, OPEN_LO, 0, 1e6, NULL,
+     "its sensitivity [mV/(m/s^2)] (or sensitivity_mV_per_g)"},
+    {"sensor.*", "unit", GR_KEY_CHOICE, 0, 0, 0, "m/s^2|g",
+     "unit of the calibrated signal (default: the unit of its sensitivity)"},
+    {"sensor.*", "location", GR_KEY_TEXT, 0, 0, 0, NULL, "where it is mounted"},
+    {"sensor.*", "direction", GR_KEY_CHOICE, 0, 0, 0, "x|y|z", "its measuring direction"},
+    {"sensor.*", "model", GR_KEY_TEXT, 0, 0, 0, NULL, "free text"},
+    {"sensor.*", "calibrated", GR_KEY_TEXT, 0, 0, 0, NULL, "date of its last calibration"},
+};
+const size_t gr_sensor_schema_len = sizeof gr_sensor_schema / sizeof gr_sensor_schema[0];
 
 const char *
 gr_accel_unit_name(gr_accel_unit u)
@@ -291,9 +312,136 @@ check_units(const gr_config *c, const gr_recording *r, const gr_source_info *in)
     return GR_OK;
 }
 
+/* The [sensor.N] section of a serial in the calibration table; NULL when none. */
+static const char *
+find_sensor(const gr_config *table, const char *serial)
+{
+    const char *names[1024];
+    size_t n = gr_config_family(table, "sensor.*", names, 1024);
+    for (size_t i = 0; i < n && i < 1024; i++) {
+        const char *s = NULL;
+        gr_config_text(table, names[i], "serial", &s);
+        if (s && strcmp(s, serial) == 0)
+            return names[i];
+    }
+    return NULL;
+}
+
+/* Location, direction, unit and scale of a channel: the sidecar's keys, and for those it
+ * leaves out, its sensor's in the calibration table. A sensor's sensitivity calibrates volts:
+ * one file unit is full_scale_V (default 1: a file in volts; integer PCM must say). */
+static int
+describe_channel(const gr_config *c, const char *sec, const gr_config *table,
+                 const gr_recording *r, gr_channel_desc *d)
+{
+    const char *path = gr_config_path(c), *sensor = NULL, *ssec = NULL;
+    if (gr_config_has(c, sec, "sensor")) {
+        gr_config_text(c, sec, "sensor", &sensor);
+        if (!table)
+            return gr_error(GR_EINVAL, "%s:%d: [%s] names a sensor, but [recording] names no "
+                            "calibration table: '%s'", path, gr_config_line(c, sec, "sensor"), sec,
+                            sensor);
+        if (!(ssec = find_sensor(table, sensor)))
+            return gr_error(GR_EINVAL, "%s:%d: [%s] names sensor %s, which %s does not hold: "
+                            "'%s'", path, gr_config_line(c, sec, "sensor"), sec, sensor,
+                            gr_config_path(table), sensor);
+    }
+    static const char *const keys[3] = {"location", "direction", "unit"};
+    for (int k = 0; k < 3; k++)
+        if (!gr_config_has(c, sec, keys[k]) && !(ssec && (gr_config_has(table, ssec, keys[k])
+                                                          || k == 2)))
+            return gr_error(GR_EINVAL, "%s:%d: [%s] needs %s (or a sensor = whose table entry "
+                            "gives it): '%s'", path, gr_config_line(c, sec, "name"), sec, keys[k],
+                            keys[k]);
+    const gr_config *lc = gr_config_has(c, sec, "location") ? c : table;
+    copy_text(lc, lc == c ? sec : ssec, "location", d->location, sizeof d->location);
+    int dir = 0, unit = 0;
+    const gr_config *dc = gr_config_has(c, sec, "direction") ? c : table;
+    gr_config_choice(dc, dc == c ? sec : ssec, "direction", &dir);
+    d->direction[0] = (char)('x' + dir);
+    bool per_g = ssec && gr_config_has(table, ssec, "sensitivity_mV_per_g");
+    bool per_ms2 = ssec && gr_config_has(table, ssec, "sensitivity_mV_per_m_s2");
+    if (ssec && per_g == per_ms2)
+        return gr_error(GR_EINVAL, "%s:%d: [%s] needs one of sensitivity_mV_per_g and "
+                        "sensitivity_mV_per_m_s2: '%s'", gr_config_path(table),
+                        gr_config_line(table, ssec, "serial"), ssec, sensor);
+    if (gr_config_has(c, sec, "unit"))
+        gr_config_choice(c, sec, "unit", &unit);
+    else if (gr_config_has(table, ssec, "unit"))
+        gr_config_choice(table, ssec, "unit", &unit);
+    else
+        unit = per_g ? 1 : 0;
+    d->unit = unit == 1 ? GR_UNIT_G : GR_UNIT_M_S2;
+    bool own = gr_config_has(c, sec, "scale") || gr_config_has(c, sec, "sensitivity_mV_per_g");
+    if (own || !ssec)
+        return channel_scale(c, sec, d->unit, &d->scale);
+    double fsv = 1.0, sens = 0;
+    if (gr_config_has(c, sec, "full_scale_V"))
+        gr_config_real(c, sec, "full_scale_V", &fsv);
+    else if (r->integer_pcm)
+        return gr_error(GR_EINVAL, "%s:%d: [%s] takes sensor %s's sensitivity, but an integer "
+                        "PCM file needs the volts of its full scale: give full_scale_V: '%s'",
+                        path, gr_config_line(c, sec, "sensor"), sec, sensor, "full_scale_V");
+    gr_config_real(table, ssec, per_g ? "sensitivity_mV_per_g" : "sensitivity_mV_per_m_s2",
+                   &sens);
+    double a = fsv / (sens * 1e-3); /* g (per_g) or m/s^2 per file unit */
+    if (per_g)
+        d->scale = d->unit == GR_UNIT_G ? a : a * GR_STANDARD_GRAVITY_M_S2;
+    else
+        d->scale = d->unit == GR_UNIT_M_S2 ? a : a / GR_STANDARD_GRAVITY_M_S2;
+    return GR_OK;
+}
+
+/* The calibration table a sidecar names, checked: every serial once. NULL and GR_OK when
+ * the sidecar names none. */
+static int
+load_calibration(const gr_config *c, gr_config **out)
+{
+    *out = NULL;
+    if (!gr_config_has(c, "recording", "calibration"))
+        return GR_OK;
+    const char *rel = NULL;
+    char path[GR_REC_PATH_MAX];
+    gr_config_text(c, "recording", "calibration", &rel);
+    int rc = gr_path_beside(gr_config_path(c), rel, path, sizeof path);
+    if (rc != GR_OK)
+        return rc;
+    FILE *probe = fopen(path, "r");
+    if (!probe)
+        return gr_error(GR_EIO, "%s:%d: cannot open the calibration table (%s): '%s'",
+                        gr_config_path(c), gr_config_line(c, "recording", "calibration"),
+                        strerror(errno), path);
+    fclose(probe);
+    gr_outfile_protect(path);
+    gr_config *t = gr_config_load(path, gr_sensor_schema, gr_sensor_schema_len);
+    if (!t)
+        return gr_errcode();
+    const char *names[1025];
+    size_t n = gr_config_family(t, "sensor.*", names, 1025);
+    if (n > 1024) {
+        gr_config_free(t);
+        return gr_error(GR_EINVAL, "%s: more than 1024 sensors: '[%s]'", path, names[1024]);
+    }
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < i; j++) {
+            const char *a = NULL, *b = NULL;
+            gr_config_text(t, names[i], "serial", &a);
+            gr_config_text(t, names[j], "serial", &b);
+            if (strcmp(a, b) == 0) {
+                rc = gr_error(GR_EINVAL, "%s:%d: [%s] has the serial of [%s] (line %d): '%s'",
+                              path, gr_config_line(t, names[i], "serial"), names[i], names[j],
+                              gr_config_line(t, names[j], "serial"), a);
+                gr_config_free(t);
+                return rc;
+            }
+        }
+    *out = t;
+    return GR_OK;
+}
+
 /* The channels, checked against the file's channel count. */
 static int
-read_channels(const gr_config *c, gr_recording *r, bool *described)
+read_channels(const gr_config *c, const gr_config *table, gr_recording *r, bool *described)
 {
     const char *path = gr_config_path(c);
     const char *names[GR_REC_MAX_CHANNELS + 1];
@@ -334,14 +482,7 @@ read_channels(const gr_config *c, gr_recording *r, bool *described)
         memset(&d, 0, sizeof d);
         d.index = (int)idx;
         copy_text(c, sec, "name", d.name, sizeof d.name);
-        copy_text(c, sec, "location", d.location, sizeof d.location);
-        int dir = 0, unit = 0;
-        gr_config_choice(c, sec, "direction", &dir);
-        gr_config_choice(c, sec, "unit", &unit);
-        d.direction[0] = (char)('x' + dir);
-        d.unit = unit == 1 ? GR_UNIT_G : GR_UNIT_M_S2;
-        rc = channel_scale(c, sec, d.unit, &d.scale);
-        if (rc != GR_OK)
+        if ((rc = describe_channel(c, sec, table, r, &d)) != GR_OK)
             return rc;
         r->ch[r->nch++] = d;
     }
@@ -374,7 +515,10 @@ gr_recording_open(const char *sidecar, gr_recording *r)
     if (!c)
         return gr_errcode(); /* GR_EIO, GR_EFORMAT, GR_EINVAL or GR_ENOMEM, as the loader said */
     gr_source *src = NULL;
+    gr_config *table = NULL;
     int rc = read_sidecar(c, r);
+    if (rc == GR_OK)
+        rc = load_calibration(c, &table);
     if (rc == GR_OK && !(src = open_source(r)))
         rc = gr_errcode(); /* GR_EIO, GR_EFORMAT or GR_ENOMEM, as the source said */
     if (rc == GR_OK) {
@@ -408,7 +552,7 @@ gr_recording_open(const char *sidecar, gr_recording *r)
     if (rc == GR_OK && !(described = gr_calloc((size_t)r->file_channels + 1, sizeof *described)))
         rc = gr_error(GR_ENOMEM, "out of memory: '%s'", r->path);
     if (rc == GR_OK)
-        rc = read_channels(c, r, described);
+        rc = read_channels(c, table, r, described);
     if (rc == GR_OK)
         rc = check_units(c, r, &src->info);
     if (rc == GR_OK) {
@@ -427,6 +571,7 @@ gr_recording_open(const char *sidecar, gr_recording *r)
     free(described);
     if (src)
         src->close(src);
+    gr_config_free(table);
     gr_config_free(c);
     return rc;
 }
