@@ -532,6 +532,79 @@ test_channels_take_their_sensor_from_a_calibration_table(void **state)
     tu_rmdir(dir);
 }
 
+/* ---- gearrig sidecar ---- */
+
+/* Replace each "= TODO..." to the line's end with "= " and the next of values, in place. */
+static void
+fill_todos(char *text, const char *const *values, size_t n)
+{
+    char out[16384];
+    size_t k = 0, v = 0;
+    for (char *p = text; *p && k + 200 < sizeof out;) {
+        if (strncmp(p, "= TODO", 6) == 0 && v < n) {
+            k += (size_t)snprintf(out + k, sizeof out - k, "= %s", values[v++]);
+            while (*p && *p != '\n')
+                p++;
+        } else
+            out[k++] = *p++;
+    }
+    out[k] = '\0';
+    assert_int_equal(v, n);
+    strcpy(text, out);
+}
+
+static void
+test_sidecar_writes_a_skeleton_from_the_header_that_loads_once_completed(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    tu_write(tu_path(dir, "rig.ini"), "[sensor.1]\nserial = 4711\nsensitivity_mV_per_g = 100\n"
+             "location = base\ndirection = z\n");
+    tu_write(tu_path(dir, "x.csv"), "Zeit [s];acc 4711 [V];b [g]\n0;0,5;1\n0,01;-1;2\n0,02;0,25;3\n");
+    char *before = tu_read(tu_path(dir, "x.csv"));
+    tu_result r = tu_run("sidecar", "--calibration", tu_path(dir, "rig.ini"), "-o",
+                         tu_path(dir, "x.ini"), tu_path(dir, "x.csv"), NULL);
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    tu_run_free(&r);
+    char *sk = tu_read(tu_path(dir, "x.ini"));
+    assert_non_null(sk);
+    tu_assert_contains(sk, "file = x.csv\n");
+    tu_assert_contains(sk, "calibration = rig.ini\n");
+    tu_assert_contains(sk, "the file states its rate: 100 Hz");
+    tu_assert_contains(sk, "[channel.1]\nname = acc 4711\nsensor = 4711");
+    tu_assert_contains(sk, "[channel.2]\nname = b\n");
+    tu_assert_contains(sk, "unit = g  ; the file states 'g'");
+    /* As written it does not load (TODO is no provenance). */
+    gr_recording rec;
+    assert_int_not_equal(gr_recording_open(tu_path(dir, "x.ini"), &rec), GR_OK);
+    /* Completed, it does, with the file's channels and the table's calibration. */
+    char *full = malloc(16384);
+    assert_non_null(full);
+    snprintf(full, 16384, "%s", sk);
+    static const char *const values[] = {"measured", "test rig A", "30", "750", "base", "x"};
+    fill_todos(full, values, 6);
+    tu_write(tu_path(dir, "x.ini"), full);
+    double *x = read_all(tu_path(dir, "x.ini"), &rec);
+    assert_true(rec.fs_hz == 100.0);
+    assert_int_equal(rec.nch, 2);
+    assert_true(fabs(x[0] - 5.0) < 1e-12 && x[1] == 1.0); /* 0.5 V at 100 mV/g */
+    free(x);
+    char *after = tu_read(tu_path(dir, "x.csv"));
+    assert_string_equal(before, after);
+    /* A file it cannot read: refused as analyze would, exit 1. */
+    tu_write(tu_path(dir, "bad.csv"), "a,b\n1,x\n");
+    r = tu_run("sidecar", tu_path(dir, "bad.csv"), NULL);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "bad.csv:2: column 2 is not a number: 'x'");
+    tu_run_free(&r);
+    free(before);
+    free(after);
+    free(sk);
+    free(full);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -547,6 +620,7 @@ main(void)
         cmocka_unit_test(test_known_tones_read_the_same_through_text_as_through_wav),
         cmocka_unit_test(test_reading_leaves_the_file_as_it_was),
         cmocka_unit_test(test_channels_take_their_sensor_from_a_calibration_table),
+        cmocka_unit_test(test_sidecar_writes_a_skeleton_from_the_header_that_loads_once_completed),
     };
     return cmocka_run_group_tests_name("ingest", tests, NULL, NULL);
 }

@@ -108,6 +108,26 @@ extern const size_t gr_sensor_schema_len;
  * message names the sidecar and line, or the recording file (and its line for text). */
 int gr_recording_open(const char *sidecar, gr_recording *out);
 
+/* What a recording file says of itself, for a sidecar skeleton: its format, rate (0 when
+ * it states none), channels with their names and units as the file writes them ("" when
+ * it does not). group (TDMS) and variable (MAT) may be NULL. */
+typedef struct {
+    char format[64];
+    double fs_hz;
+    long long frames;
+    bool integer_pcm;
+    int channels;
+    char (*names)[128];
+    char (*units)[64];
+} gr_file_header;
+
+int gr_recording_probe(const char *path, const char *group, const char *variable,
+                       gr_file_header *out);
+void gr_file_header_free(gr_file_header *h); /* NULL is a no-op */
+
+/* "g" or "m/s^2" for an acceleration unit as files write it ("m/s²", "G"), else NULL. */
+const char *gr_accel_unit_canonical(const char *unit);
+
 typedef struct gr_rec_reader gr_rec_reader;
 
 /* Open the recording for reading its analysed channels in blocks. */

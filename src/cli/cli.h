@@ -26,6 +26,7 @@ int cmd_stiffness(int argc, char **argv);
 int cmd_friction(int argc, char **argv);
 int cmd_analyze(int argc, char **argv);
 int cmd_design(int argc, char **argv);
+int cmd_sidecar(int argc, char **argv);
 
 /* Print gr_errmsg() as a runtime error and return CLI_EXIT_FAIL. */
 int cli_fail(void);

@@ -38,6 +38,7 @@ static const subcommand subcommands[] = {
     {"orbit", cmd_orbit, "time history, phase portrait, Poincare map, spectrum at one value"},
     {"friction", cmd_friction, "friction coefficient along the path, four models, arms"},
     {"analyze", cmd_analyze, "spectra and mesh harmonics of a recording (Hann, 4096 Hz)"},
+    {"sidecar", cmd_sidecar, "a sidecar skeleton from a recording's header (TDMS, UFF, MAT, CSV...)"},
 };
 
 int

@@ -576,6 +576,61 @@ gr_recording_open(const char *sidecar, gr_recording *r)
     return rc;
 }
 
+/* ---- a recording's own header (gearrig sidecar) ---- */
+
+int
+gr_recording_probe(const char *path, const char *group, const char *variable,
+                   gr_file_header *out)
+{
+    memset(out, 0, sizeof *out);
+    gr_recording r;
+    memset(&r, 0, sizeof r);
+    snprintf(r.path, sizeof r.path, "%s", path);
+    if (group)
+        snprintf(r.group, sizeof r.group, "%s", group);
+    if (variable)
+        snprintf(r.variable, sizeof r.variable, "%s", variable);
+    /* A text file's unnamed time ramp is refused by the reader; probing says so too. */
+    gr_source *src = open_source(&r);
+    if (!src)
+        return gr_errcode();
+    const gr_source_info *in = &src->info;
+    snprintf(out->format, sizeof out->format, "%s", in->format);
+    out->fs_hz = in->fs_hz;
+    out->frames = in->frames;
+    out->integer_pcm = in->integer_pcm;
+    out->channels = in->channels;
+    if (!(out->names = gr_calloc((size_t)in->channels, sizeof *out->names))
+        || !(out->units = gr_calloc((size_t)in->channels, sizeof *out->units))) {
+        src->close(src);
+        gr_file_header_free(out);
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", path);
+    }
+    for (int i = 0; i < in->channels; i++) {
+        snprintf(out->names[i], sizeof out->names[i], "%s", in->names ? in->names[i] : "");
+        snprintf(out->units[i], sizeof out->units[i], "%s", in->units ? in->units[i] : "");
+    }
+    src->close(src);
+    return GR_OK;
+}
+
+void
+gr_file_header_free(gr_file_header *h)
+{
+    if (!h)
+        return;
+    free(h->names);
+    free(h->units);
+    h->names = NULL;
+    h->units = NULL;
+}
+
+const char *
+gr_accel_unit_canonical(const char *unit)
+{
+    return gr_source_accel_unit(unit);
+}
+
 /* ---- reading ---- */
 
 #define READ_BLOCK 4096
