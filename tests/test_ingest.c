@@ -605,6 +605,106 @@ test_sidecar_writes_a_skeleton_from_the_header_that_loads_once_completed(void **
     tu_rmdir(dir);
 }
 
+/* ---- batch analysis ---- */
+
+/* Field k (0-based) of a CSV line with quoted fields, into out. */
+static void
+csv_field(const char *line, int k, char *out, size_t n)
+{
+    int f = 0;
+    size_t m = 0;
+    bool q = false;
+    for (const char *p = line; *p && *p != '\n'; p++) {
+        if (*p == '"') {
+            if (q && p[1] == '"') {
+                if (f == k && m + 1 < n)
+                    out[m++] = '"';
+                p++;
+            } else
+                q = !q;
+        } else if (*p == ',' && !q)
+            f++;
+        else if (f == k && m + 1 < n)
+            out[m++] = *p;
+    }
+    out[m] = '\0';
+}
+
+/* The summary's line of a recording (the first of its channels). */
+static const char *
+summary_line(const char *csv, const char *sidecar)
+{
+    char key[600];
+    snprintf(key, sizeof key, "\n\"%s\",", sidecar);
+    const char *p = strstr(csv, key);
+    if (!p)
+        fail_msg("no row for %s in:\n%s", sidecar, csv);
+    return p + 1;
+}
+
+static void
+test_batch_analysis_summarises_every_recording_and_goes_on_past_a_bad_one(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    double *x = ka_signal();
+    ka_wav(dir, x);
+    FILE *f = fopen(tu_path(dir, "ka.csv"), "w");
+    assert_non_null(f);
+    fprintf(f, "t_s,a1\n");
+    for (size_t i = 0; i < KA_N; i++)
+        fprintf(f, "%.9f,%.17g\n", (double)i / KA_FS, x[i]);
+    assert_int_equal(fclose(f), 0);
+    write_sidecar(tu_path(dir, "csv.ini"), "ka.csv", "", one_ms2);
+    tu_write(tu_path(dir, "bad.csv"), "a\n1\n2\n");
+    write_sidecar(tu_path(dir, "bad.ini"), "bad.csv", "", one_ms2);
+    char *first = NULL;
+    for (int threads = 1; threads <= 2; threads++) {
+        setenv("OMP_NUM_THREADS", threads == 1 ? "1" : "2", 1);
+        char wav_ini[512], csv_ini[512], bad_ini[512], sum[512];
+        snprintf(wav_ini, sizeof wav_ini, "%s", tu_path(dir, "wav.ini"));
+        snprintf(csv_ini, sizeof csv_ini, "%s", tu_path(dir, "csv.ini"));
+        snprintf(bad_ini, sizeof bad_ini, "%s", tu_path(dir, "bad.ini"));
+        snprintf(sum, sizeof sum, "%s", tu_path(dir, "sum.csv"));
+        tu_result r = tu_run("analyze", wav_ini, bad_ini, csv_ini, "--csv", sum, NULL);
+        assert_int_equal(r.status, 1);
+        tu_assert_contains(r.err, "bad.ini: the file states no sample rate");
+        tu_assert_contains(r.out, "3 recordings: 2 analysed, 1 failed");
+        tu_run_free(&r);
+        char *csv = tu_read(sum);
+        assert_non_null(csv);
+        tu_assert_contains(csv, "recording,file,format,channel,name,unit,fs_hz,frames,");
+        const char *lw = summary_line(csv, wav_ini), *lc = summary_line(csv, csv_ini);
+        const char *lb = summary_line(csv, bad_ini);
+        char a[64], b[64], st[16];
+        for (int k = 10; k <= 13; k++) { /* amp_1x, freq_1x, amp_2x, freq_2x */
+            csv_field(lw, k, a, sizeof a);
+            csv_field(lc, k, b, sizeof b);
+            assert_string_equal(a, b); /* the same digits through text as through WAV */
+        }
+        csv_field(lw, 10, a, sizeof a);
+        assert_true(fabs(atof(a) - 0.7) < 0.007);
+        csv_field(lw, 12, a, sizeof a);
+        assert_true(fabs(atof(a) - 1.1) < 0.011);
+        csv_field(lb, 16, st, sizeof st);
+        assert_string_equal(st, "failed");
+        csv_field(lb, 17, a, sizeof a);
+        tu_assert_contains(a, "bad.ini");
+        /* In the order given, whatever the threads. */
+        assert_true(lw < lb && lb < lc);
+        if (!first)
+            first = csv;
+        else {
+            assert_string_equal(first, csv);
+            free(csv);
+        }
+    }
+    unsetenv("OMP_NUM_THREADS");
+    free(first);
+    free(x);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -621,6 +721,7 @@ main(void)
         cmocka_unit_test(test_reading_leaves_the_file_as_it_was),
         cmocka_unit_test(test_channels_take_their_sensor_from_a_calibration_table),
         cmocka_unit_test(test_sidecar_writes_a_skeleton_from_the_header_that_loads_once_completed),
+        cmocka_unit_test(test_batch_analysis_summarises_every_recording_and_goes_on_past_a_bad_one),
     };
     return cmocka_run_group_tests_name("ingest", tests, NULL, NULL);
 }

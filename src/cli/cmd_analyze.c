@@ -29,6 +29,7 @@
 #include "gearrig/units.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stddef.h>
 #include <stdbool.h>
 #include <stdio.h>
@@ -92,14 +93,19 @@ static int
 usage(int status)
 {
     if (status != CLI_EXIT_OK)
-        return cli_usage_error("analyze", "expected one RECORDING.ini");
+        return cli_usage_error("analyze", "expected RECORDING.ini");
     printf("usage: gearrig analyze [OPTIONS] RECORDING.ini\n"
+           "       gearrig analyze [OPTIONS] --csv SUMMARY.csv A.ini B.ini ...\n"
            "       gearrig analyze --schema\n\n"
            "Spectra and mesh harmonics of a recording described by its sidecar: periodic Hann\n"
            "window, %d-point blocks at %g Hz (0.5 Hz lines, %d shown), 50 %% overlap, linear\n"
            "averaging, amplitude-corrected so that a sine of peak A reads A. A recording at\n"
            "another rate is analysed at its own rate with the same 0.5 Hz lines when fs/0.5 is\n"
-           "whole, else resampled to %g Hz (libsamplerate).\n\n", GR_SPECTRUM_NFFT,
+           "whole, else resampled to %g Hz (libsamplerate).\n\n"
+           "Several recordings are analysed in parallel (OpenMP; OMP_NUM_THREADS) into one\n"
+           "summary, --csv, a row per recording and channel (amplitudes in m/s^2); one that\n"
+           "fails is reported and the others go on; the exit status is 1 if any failed.\n\n",
+           GR_SPECTRUM_NFFT,
            GR_SPECTRUM_FS_HZ, GR_SPECTRUM_LINES, GR_SPECTRUM_FS_HZ);
     cli_opts_help(&analyze_cmd, 19);
     return CLI_EXIT_OK;
@@ -410,6 +416,171 @@ out:
     return rc;
 }
 
+/* ---- many recordings: gearrig analyze A.ini B.ini ... --csv summary.csv ---- */
+
+typedef struct {
+    char *rows;      /* the recording's CSV rows */
+    size_t len, cap;
+    int rc;
+    char err[1024];  /* gr_errmsg() of a failure */
+} batch_slot;
+
+static void
+slot_printf(batch_slot *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+static void
+slot_printf(batch_slot *b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (n < 0 || b->rc != GR_OK)
+        return;
+    if (b->len + (size_t)n + 1 > b->cap) {
+        size_t cap = 2 * (b->len + (size_t)n + 1);
+        char *p = gr_realloc(b->rows, cap);
+        if (!p) {
+            b->rc = gr_error(GR_ENOMEM, "out of memory for the summary");
+            return;
+        }
+        b->rows = p;
+        b->cap = cap;
+    }
+    va_start(ap, fmt);
+    vsnprintf(b->rows + b->len, b->cap - b->len, fmt, ap);
+    va_end(ap);
+    b->len += (size_t)n;
+}
+
+/* A CSV field in double quotes, quotes inside doubled (messages hold commas and quotes). */
+static void
+slot_quoted(batch_slot *b, const char *s)
+{
+    slot_printf(b, "\"");
+    for (const char *p = s; *p; p++)
+        slot_printf(b, "%s%c", *p == '"' ? "\"" : "", *p == '\n' ? ' ' : *p);
+    slot_printf(b, "\"");
+}
+
+static const char batch_header[] =
+    "recording,file,format,channel,name,unit,fs_hz,frames,mesh_freq_hz,rms_m_s2,"
+    "amp_1x_m_s2,freq_1x_hz,amp_2x_m_s2,freq_2x_hz,share_1x_2x,dominant,status,error\n";
+
+/* One recording's analysis into its slot: a row per channel, or the failure's message. */
+static void
+batch_one(const char *sidecar, const options *o, batch_slot *b)
+{
+    gr_recording *rec = gr_calloc(1, sizeof *rec);
+    gr_analysis *an = NULL;
+    int teeth = 0;
+    double rpm = 0;
+    int rc = rec ? gr_recording_open(sidecar, rec) : gr_error(GR_ENOMEM, "out of memory: '%s'",
+                                                             sidecar);
+    if (rc == GR_OK)
+        rc = cli_recording_speed(rec, &teeth, &rpm);
+    double mesh = gr_mesh_freq_hz(teeth, rpm);
+    if (rc == GR_OK) {
+        gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(mesh, gr_rpm_to_hz(rpm));
+        cfg.orders = (int)o->orders;
+        cfg.sidebands = (int)o->sidebands;
+        cfg.speed_tol = o->speed_tol;
+        cfg.force_resample = o->force_resample;
+        cfg.overlap = o->overlap;
+        cfg.lines = (size_t)o->lines;
+        rc = gr_analysis_run(rec, &cfg, &an);
+    }
+    if (rc != GR_OK) {
+        snprintf(b->err, sizeof b->err, "%s", gr_errmsg());
+        slot_quoted(b, sidecar); /* the failure has its row too */
+        slot_printf(b, ",,,,,,,,,,,,,,,,failed,");
+        slot_quoted(b, b->err);
+        slot_printf(b, "\n");
+        b->rc = rc;
+        gr_analysis_free(an);
+        free(rec);
+        return;
+    }
+    const gr_analysis_result *a = gr_analysis_get(an);
+    for (size_t c = 0; c < rec->nch; c++) {
+        const gr_channel_desc *d = &rec->ch[c];
+        const gr_harmonics *h = &a->raw[c];
+        slot_quoted(b, sidecar);
+        slot_printf(b, ",");
+        slot_quoted(b, rec->path);
+        slot_printf(b, ",");
+        slot_quoted(b, rec->format);
+        slot_printf(b, ",%d,%s,%s,%.17g,%lld,%.17g,%.9g", d->index, d->name,
+                    gr_accel_unit_name(d->unit), a->fs_hz, rec->frames, mesh,
+                    gr_accel_to_m_s2(d->unit, a->rms_raw[c]));
+        for (int k = 0; k < 2; k++) {
+            const gr_harmonic *g = k < (int)h->n ? &h->h[k] : NULL;
+            if (g && g->found)
+                slot_printf(b, ",%.9g,%.9g", gr_accel_to_m_s2(d->unit, g->amp_peak), g->freq_hz);
+            else
+                slot_printf(b, ",,");
+        }
+        if (isfinite(h->share_1x_2x))
+            slot_printf(b, ",%.6g", h->share_1x_2x);
+        else
+            slot_printf(b, ",");
+        slot_printf(b, ",%s,ok,\n", h->dominant ? dominant_name(h->dominant) : "unknown");
+    }
+    gr_analysis_free(an);
+    free(rec);
+}
+
+/* The recordings analysed in parallel (OpenMP, one a thread at a time), the summary
+ * written in the order given whatever order they finish in; a failure is reported on
+ * stderr and in its row, and the others go on. Exit 1 when any failed. */
+static int
+batch(char **sidecars, int n, const options *o)
+{
+    batch_slot *slots = gr_calloc((size_t)n, sizeof *slots);
+    if (!slots) {
+        gr_error(GR_ENOMEM, "out of memory for %d recordings", n);
+        return cli_fail();
+    }
+    for (int i = 0; i < n; i++)
+        gr_outfile_protect(sidecars[i]);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int i = 0; i < n; i++)
+        batch_one(sidecars[i], o, &slots[i]);
+    int failed = 0;
+    for (int i = 0; i < n; i++)
+        if (slots[i].rc != GR_OK) {
+            fprintf(stderr, "gearrig: %s\n", slots[i].err);
+            failed++;
+        }
+    int rc = GR_OK;
+    if (o->csv) {
+        bool to_stdout = cli_csv_on_stdout(o->csv);
+        gr_outfile *f = to_stdout ? NULL : gr_outfile_open(o->csv);
+        FILE *out = to_stdout ? stdout : f ? gr_outfile_stream(f) : NULL;
+        if (!out)
+            rc = gr_errcode();
+        else {
+            fputs(batch_header, out);
+            for (int i = 0; i < n; i++)
+                if (slots[i].rows)
+                    fwrite(slots[i].rows, 1, slots[i].len, out);
+            rc = to_stdout ? cli_flush_stdout() : gr_outfile_commit(f);
+        }
+    }
+    if (!cli_csv_on_stdout(o->csv)) {
+        printf("%d recordings: %d analysed, %d failed%s%s\n", n, n - failed, failed,
+               o->csv ? "; summary in " : "", o->csv ? o->csv : "");
+        if (rc == GR_OK)
+            rc = cli_flush_stdout();
+    }
+    for (int i = 0; i < n; i++)
+        free(slots[i].rows);
+    free(slots);
+    if (rc != GR_OK)
+        return cli_fail();
+    return failed ? CLI_EXIT_FAIL : CLI_EXIT_OK;
+}
+
 int
 cmd_analyze(int argc, char **argv)
 {
@@ -427,12 +598,18 @@ cmd_analyze(int argc, char **argv)
         print_schema();
         return CLI_EXIT_OK;
     }
-    if (argc - first != 1)
+    if (argc - first < 1)
         return usage(CLI_EXIT_USAGE);
     if (cli_check_csv("analyze", o.csv, o.json) != CLI_EXIT_OK)
         return CLI_EXIT_USAGE;
+    if (argc - first > 1 && (o.json || o.denoise))
+        return cli_usage_error("analyze", "%s takes one recording; several make a summary "
+                               "(--csv FILE): '%s'", o.json ? "--json" : "--denoise",
+                               argv[first + 1]);
     /* An hour-long recording takes seconds: find a bad --csv folder before, not after. */
     if (cli_check_output_file(o.csv) != GR_OK)
         return cli_fail();
+    if (argc - first > 1)
+        return batch(argv + first, argc - first, &o);
     return analyze(argv[first], &o) == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

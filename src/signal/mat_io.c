@@ -352,8 +352,21 @@ find_variable(mat_t *mat, const char *path, const char *want, int *rc)
     return found;
 }
 
+static gr_source *mat_open(const char *path, const gr_source_opts *opts);
+
+/* libmatio's log hook is global and the serial HDF5 under v7.3 is not thread-safe: one
+ * open at a time (batch analysis opens recordings in parallel). */
 gr_source *
 gr_mat_source_open(const char *path, const gr_source_opts *opts)
+{
+    gr_source *s;
+#pragma omp critical(gr_matio)
+    s = mat_open(path, opts);
+    return s;
+}
+
+static gr_source *
+mat_open(const char *path, const gr_source_opts *opts)
 {
     static const gr_source_opts none = {0, NULL, 0, NULL, NULL, NULL};
     const gr_source_opts *o = opts ? opts : &none;

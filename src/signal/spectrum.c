@@ -42,8 +42,12 @@ gr_spectrum_destroy(gr_spectrum *s)
 {
     if (!s)
         return;
-    if (s->plan)
+    if (s->plan) {
+        /* FFTW's planner is not thread-safe; `gearrig analyze A.ini B.ini` runs analyses
+         * in parallel (only fftw_execute may run beside another call). */
+#pragma omp critical(gr_fftw_planner)
         fftw_destroy_plan(s->plan);
+    }
     fftw_free(s->in);
     fftw_free(s->out);
     free(s->buf);
@@ -88,6 +92,7 @@ gr_spectrum_create(const gr_spectrum_cfg *cfg)
     }
     /* FFTW_ESTIMATE: no trial runs, so creating a spectrum costs microseconds, and the
      * plan does not depend on the machine's load (MEASURE gains about 10 % at 8192). */
+#pragma omp critical(gr_fftw_planner)
     s->plan = fftw_plan_dft_r2c_1d((int)n, s->in, s->out, FFTW_ESTIMATE);
     if (!s->plan) {
         gr_error(GR_ENOMEM, "FFTW could not plan a transform of %zu points: '%s'", n, "fft");
