@@ -701,6 +701,10 @@ test_bad_uff_is_refused_naming_the_file_and_line_or_byte(void **state)
     memcpy(q, "9999999999", 10);
     write_bytes(tu_path(dir, "u.uff"), &c);
     refused(tu_path(dir, "u.ini"), "u.uff:2: 58b header says 160 bytes", "9999999999 points");
+    /* A blank line where the dataset number goes (a fuzzer's finding: read before the
+     * number's first byte). */
+    tu_write(tu_path(dir, "u.uff"), "    -1\n\n    -1\n");
+    refused(tu_path(dir, "u.ini"), "u.uff: no dataset 58", NULL);
     /* Not a universal file. */
     tu_write(tu_path(dir, "u.uff"), "hello\n");
     refused(tu_path(dir, "u.ini"), "u.uff:1: a universal file's datasets start", NULL);
@@ -761,6 +765,21 @@ test_mat_files_of_scipy_and_matio_read_their_established_values(void **state)
     write_sidecar(tu_path(dir, "c.ini"), fixture("mat/test_file_hdf5.mat"),
                   "fs_hz = 100\nvariable = cell", 1);
     refused(tu_path(dir, "c.ini"), "is not a real numeric matrix", "'cell'");
+    /* A variable's name claiming 1.3 GB in a 272-byte file (a fuzzer's finding: libmatio
+     * allocated it): refused by its length before libmatio reads it. */
+    char *bytes272 = tu_read(fixture(td[0]));
+    assert_non_null(bytes272);
+    bytes nm = {0};
+    put(&nm, bytes272, 272);
+    nm.b[0xaf] = 0x4d; /* the name's tag at byte 168: length 0x4d00000a */
+    write_bytes(tu_path(dir, "n.mat"), &nm);
+    write_sidecar(tu_path(dir, "n.ini"), "n.mat", "fs_hz = 100", 1);
+    refused(tu_path(dir, "n.ini"), "n.mat: element at byte 168 says 1291845642 bytes", NULL);
+    /* No header at all (MAT v4 or not MAT). */
+    tu_write(tu_path(dir, "n.mat"), "not a MAT file\n");
+    refused(tu_path(dir, "n.ini"), "no MAT v5/v7/v7.3 header", NULL);
+    free(nm.b);
+    free(bytes272);
     /* No rate in a MAT file: the sidecar must give one. */
     write_sidecar(tu_path(dir, "a.ini"), fixture(td[0]), "", 1);
     refused(tu_path(dir, "a.ini"), "fs_hz", NULL);

@@ -278,9 +278,54 @@ mat_close(gr_source *base)
     free(m);
 }
 
-/* A v5 file's top-level elements must each fit in the file: libmatio reads a variable cut
- * short without a word (the rest of it comes back as zeros). A v7.3 file is HDF5, whose
- * library checks its own extents. */
+/* One element's tag at byte at: type and the bytes it says it holds (0 for a small data
+ * element, whose data sit in the tag); false when the tag cannot be read. */
+static bool
+read_tag(FILE *f, uint64_t at, uint32_t *type, uint64_t *n)
+{
+    unsigned char t[8];
+    if (fseeko(f, (off_t)at, SEEK_SET) != 0 || fread(t, 1, 8, f) != 8)
+        return false;
+    *type = (uint32_t)t[0] | (uint32_t)t[1] << 8 | (uint32_t)t[2] << 16 | (uint32_t)t[3] << 24;
+    *n = (uint32_t)t[4] | (uint32_t)t[5] << 8 | (uint32_t)t[6] << 16 | (uint64_t)t[7] << 24;
+    if (*type >> 16)
+        *n = 0;
+    return true;
+}
+
+/* Every element in [at, end) fits in it, and so does every sub-element of an uncompressed
+ * miMATRIX (14), recursively to a depth of 8: libmatio trusts a name's or a variable's
+ * length and allocates it before reading (a 1.3 GB name in a 272-byte file was a fuzzer's
+ * finding), and reads a variable cut short without a word (the rest comes back as zeros).
+ * miCOMPRESSED (15) elements are checked as a whole only. */
+static int
+check_elements(FILE *f, const char *path, uint64_t at, uint64_t end, int depth)
+{
+    while (at < end) {
+        uint32_t type;
+        uint64_t n;
+        if (end - at < 8 || !read_tag(f, at, &type, &n))
+            return gr_error(GR_EFORMAT, "%s: element at byte %llu cut short: truncated", path,
+                            (unsigned long long)at);
+        if (n > end - at - 8)
+            return gr_error(GR_EFORMAT, "%s: element at byte %llu says %llu bytes, but only %llu "
+                            "follow it%s", path, (unsigned long long)at, (unsigned long long)n,
+                            (unsigned long long)(end - at - 8),
+                            depth ? " in the variable that holds it" : ": truncated");
+        if ((type & 0xffff) == 14 && depth < 8) {
+            int rc = check_elements(f, path, at + 8, at + 8 + n, depth + 1);
+            if (rc != GR_OK)
+                return rc;
+        }
+        uint64_t pad = (type & 0xffff) == 15 || (type >> 16) ? 0 : (8 - n % 8) % 8;
+        at += 8 + n + (n + pad <= end - at - 8 ? pad : 0);
+    }
+    return GR_OK;
+}
+
+/* A v5 file (version 0x0100 at byte 124) has its elements checked; v7.3 (0x0200) is HDF5,
+ * whose library checks its own extents; a file with neither header (MAT v4, or none) is
+ * refused: libmatio would try it as v4, which has no structure to check. */
 static int
 check_v5_extent(const char *path, uint64_t size)
 {
@@ -289,30 +334,14 @@ check_v5_extent(const char *path, uint64_t size)
     if (!f)
         return gr_error(GR_EIO, "cannot open recording (%s): '%s'", strerror(errno), path);
     int rc = GR_OK;
-    if (fread(h, 1, 128, f) == 128 && h[124] + 256 * h[125] == 0x0100 && h[126] == 'I'
-        && h[127] == 'M') {
-        uint64_t at = 128;
-        unsigned char t[8];
-        while (rc == GR_OK && at < size) {
-            if (size - at < 8 || fseeko(f, (off_t)at, SEEK_SET) != 0 || fread(t, 1, 8, f) != 8) {
-                rc = gr_error(GR_EFORMAT, "%s: element at byte %llu cut short: truncated", path,
-                              (unsigned long long)at);
-                break;
-            }
-            uint32_t type = (uint32_t)t[0] | (uint32_t)t[1] << 8 | (uint32_t)t[2] << 16
-                            | (uint32_t)t[3] << 24;
-            uint64_t n = (uint32_t)t[4] | (uint32_t)t[5] << 8 | (uint32_t)t[6] << 16
-                         | (uint64_t)t[7] << 24;
-            if (type >> 16) /* a small data element: its data in the tag */
-                n = 0;
-            if (n > size - at - 8)
-                rc = gr_error(GR_EFORMAT, "%s: element at byte %llu says %llu bytes, but the file "
-                              "ends %llu bytes after its tag: truncated", path,
-                              (unsigned long long)at, (unsigned long long)n,
-                              (unsigned long long)(size - at - 8));
-            at += 8 + n + (type == 15 ? 0 : (8 - n % 8) % 8); /* miCOMPRESSED is not padded */
-        }
-    }
+    if (fread(h, 1, 128, f) != 128 || !(h[126] == 'I' && h[127] == 'M'))
+        rc = gr_error(GR_EFORMAT, "%s: no MAT v5/v7/v7.3 header (128 bytes, 'IM' at byte 126; "
+                      "MAT v4 and big-endian files are not read)", path);
+    else if (h[124] + 256 * h[125] == 0x0100)
+        rc = check_elements(f, path, 128, size, 0);
+    else if (h[124] + 256 * h[125] != 0x0200)
+        rc = gr_error(GR_EFORMAT, "%s: MAT version 0x%02x%02x (0x0100 and 0x0200 are read)", path,
+                      h[125], h[124]);
     fclose(f);
     return rc;
 }

@@ -316,7 +316,7 @@ walk(uff_source *u)
                 return rc;
             continue;
         }
-        if (num[strlen(num) - 1] == 'b' && num[0])
+        if (num[0] && num[strlen(num) - 1] == 'b')
             return gr_error(GR_EFORMAT, "%s:%ld: binary dataset %s: only 58b is read", u->path,
                             u->lineno, num);
         /* Another dataset: to its closing -1. */
