@@ -417,3 +417,28 @@ echo
 echo "issue 19, the speed table (measured here, now; load average $(cut -d' ' -f1 /proc/loadavg)):"
 printf '%-34s | %-44s | %-34s | %s\n' "task" "gearrig" "anchor" "goal"
 cat "$table"
+
+# section: ingest of what rigs export (issue 14): each reader opens a recording of 2 channels
+# at 51.2 kHz and delivers every sample (mk/bench_ingest.c; the file is written first, not
+# timed). Text: a CSV with a time column, "%.6f" fields, read twice (a checking pass on
+# open, then the reading), as values (time column included) per second of CPU; at 60 s and
+# at 120 s to show that peak memory does not grow with the length, and the 1 h figure
+# extrapolated (BENCH_TEXT_S=3600 runs the whole hour: a 6 GB file). TDMS (f32, a segment
+# a second), UFF 58b (real single) and MAT v5 (a double matrix, read whole by libmatio),
+# as samples per second. Targets: text >= 20 M values/s per core (a 1 h CSV in < 20 s),
+# the binary formats >= 100 M samples/s.
+ingest_libs=$(awk '!/^[ \t]*#/ && NF && $2 == "build" { for (i = 4; i <= NF; i++) \
+                   if ($i != "-") print $i }' mk/deps.txt | while read -r l; do
+                  case $l in pc:*) pkg-config --libs "${l#pc:}" ;; *) printf '%s\n' "$l" ;; esac
+              done | tr '\n' ' ')
+if cc -std=c11 -O2 -D_POSIX_C_SOURCE=200809L -Iinclude mk/bench_ingest.c libgearrig.a \
+        $ingest_libs -fopenmp -lm -o "$tmp/bench_ingest"; then
+    for s in ${BENCH_TEXT_S:-60 120}; do
+        "$tmp/bench_ingest" "$tmp" text "$s" | sed 's/^/ingest /'
+    done
+    for k in tdms uff mat; do
+        "$tmp/bench_ingest" "$tmp" "$k" 60 | sed 's/^/ingest /'
+    done
+else
+    echo "ingest: could not build mk/bench_ingest.c"
+fi

@@ -135,9 +135,15 @@ take_matrix(mat_source *m, const matvar_t *v)
     if (!(m->x = gr_malloc(frames * nch * sizeof *m->x)))
         return gr_error(GR_ENOMEM, "out of memory: '%s'", m->path);
     /* Column-major: element (r, c) at r + c rows. */
-    for (size_t c = 0; c < nch; c++)
-        for (size_t r = 0; r < frames; r++)
-            m->x[r * nch + c] = element(v, row_vector ? r : r + c * rows);
+    if (v->class_type == MAT_C_DOUBLE) {
+        const double *d = v->data;
+        for (size_t c = 0; c < nch; c++)
+            for (size_t r = 0; r < frames; r++)
+                m->x[r * nch + c] = d[row_vector ? r : r + c * rows];
+    } else
+        for (size_t c = 0; c < nch; c++)
+            for (size_t r = 0; r < frames; r++)
+                m->x[r * nch + c] = element(v, row_vector ? r : r + c * rows);
     m->frames = (long long)frames;
     m->nch = (int)nch;
     if (!(m->names = gr_calloc(nch, sizeof *m->names)))

@@ -720,7 +720,31 @@ read_channel(tdms_source *t, int c, double *out, size_t nd, size_t want, size_t 
             return gr_error(GR_EFORMAT, "%s: channel '%s' cut short at byte %llu: truncated",
                             t->path, o->name, (unsigned long long)pos);
         double s = t->scale[c][0], i0 = t->scale[c][1];
-        for (size_t i = 0; i < k; i++) {
+        /* The common layouts (little-endian f32, f64, i16) without the general decoder,
+         * which costs half the time of a read. */
+        bool fast = !r->big_endian && r->step == sz
+                    && (r->type == TT_F32 || r->type == TT_F64 || r->type == TT_I16);
+        for (size_t i = 0; fast && i < k; i++) {
+            const unsigned char *p = t->raw + i * sz;
+            double x;
+            if (r->type == TT_F32) {
+                float fl;
+                memcpy(&fl, p, 4);
+                x = fl;
+            } else if (r->type == TT_F64)
+                memcpy(&x, p, 8);
+            else {
+                int16_t v16;
+                memcpy(&v16, p, 2);
+                x = v16;
+            }
+            x = x * s + i0;
+            if (!isfinite(x))
+                return gr_error(GR_EFORMAT, "%s: channel '%s' holds a non-finite value at byte "
+                                "%llu", t->path, o->name, (unsigned long long)(pos + i * sz));
+            out[(n + i) * nd] = x;
+        }
+        for (size_t i = 0; !fast && i < k; i++) {
             double x = decode(t->raw + i * r->step, r->type, r->big_endian) * s + i0;
             if (!isfinite(x))
                 return gr_error(GR_EFORMAT, "%s: channel '%s' holds a non-finite value at byte "

@@ -348,7 +348,7 @@ static int
 read_binary(uff_source *u, uff_channel *c, double *out, size_t nd, size_t want)
 {
     unsigned sz = c->otype == 2 ? 4 : 8;
-    unsigned char buf[8 * 1024];
+    unsigned char buf[64 * 1024];
     size_t done = 0;
     while (done < want) {
         size_t k = want - done;
@@ -359,8 +359,11 @@ read_binary(uff_source *u, uff_channel *c, double *out, size_t nd, size_t want)
                             c->name, (long long)c->at);
         for (size_t i = 0; i < k; i++) {
             unsigned char b[8];
-            for (unsigned j = 0; j < sz; j++)
-                b[j] = c->big_endian ? buf[i * sz + sz - 1 - j] : buf[i * sz + j];
+            if (c->big_endian)
+                for (unsigned j = 0; j < sz; j++)
+                    b[j] = buf[i * sz + sz - 1 - j];
+            else
+                memcpy(b, buf + i * sz, sz);
             double x;
             if (sz == 4) {
                 float fl;
