@@ -124,6 +124,8 @@ test_each_dialect_fixture_reads_its_rows_and_rate(void **state)
         {"german.csv", two_ms2, "semicolon-separated, time column"},
         {"french.csv", two_g, "semicolon-separated, time column"},
         {"spanish_ms.csv", two_g, "comma-separated, time column"},
+        {"labview.lvm", two_g, "NI LVM, tab-separated, time column"},
+        {"labview_no_x.lvm", two_g, "NI LVM, tab-separated"},
     };
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         write_sidecar(tu_path(dir, "f.ini"), fixture(cases[c].file), "", cases[c].channels);

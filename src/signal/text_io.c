@@ -1,5 +1,8 @@
 /* src/signal/text_io.c: delimited text recordings, as DAQ software exports them.
  *
+ * NI LVM files (.lvm) are this text behind two header blocks, each closed by
+ * "***End_of_Header***" (read_lvm_header: its separator, decimal separator and Delta_X).
+ *
  * Layout. '#' comment lines and blank lines anywhere. The first content line decides the
  * separator (semicolon, else comma, else tab, else runs of spaces; a separator inside double
  * quotes does not count) and whether there is a header (a line that is not all numbers). A
@@ -96,7 +99,7 @@ gr_source_is_text(const char *path)
     const char *slash = strrchr(path, '/');
     if (!dot || (slash && dot < slash))
         return false;
-    static const char *const ext[] = {".csv", ".txt", ".tsv", ".dat", ".asc"};
+    static const char *const ext[] = {".csv", ".txt", ".tsv", ".dat", ".asc", ".lvm"};
     for (size_t i = 0; i < sizeof ext / sizeof ext[0]; i++)
         if (strcasecmp(dot, ext[i]) == 0)
             return true;
@@ -755,6 +758,68 @@ find_delim(const char *s)
     return semi ? ';' : comma ? ',' : tab ? '\t' : ' ';
 }
 
+/* ---- NI LVM ---- */
+
+typedef struct {
+    bool is_lvm;
+    char delim;          /* Separator: Tab or Comma */
+    bool comma;          /* Decimal_Separator , */
+    double delta_x_s;    /* the first channel's Delta_X, 0 when not given */
+} lvm_info;
+
+/* An LVM file (LabVIEW's "Write To Measurement File"): a file header and a segment header,
+ * each closed by a line "***End_of_Header***", keys and values separated by the file's
+ * separator; then a line of column names (X_Value, the channels, Comment) and the data.
+ * Leaves the column-name line as the current line. A second segment (a header after the
+ * data) is refused by the data rows' checks, with its line. */
+static int
+read_lvm_header(text_source *t, lvm_info *l)
+{
+    l->is_lvm = true;
+    l->delim = '\t';
+    l->comma = false;
+    int ends = 0, st = GR_OK;
+    while (ends < 2) {
+        if (!next_line(t, &st))
+            return st != GR_OK ? st : gr_error(GR_EFORMAT, "%s:%ld: an LVM file whose header "
+                                               "never ends (two lines ***End_of_Header***)",
+                                               t->path, t->lineno);
+        if ((st = check_text(t)) != GR_OK)
+            return st;
+        if (strncmp(t->line, "***End_of_Header***", 19) == 0) {
+            ends++;
+            continue;
+        }
+        char *v = t->line + strcspn(t->line, "\t,");
+        char sep = *v;
+        if (sep)
+            *v++ = '\0';
+        if (strcmp(t->line, "Separator") == 0)
+            l->delim = strncmp(v, "Comma", 5) == 0 ? ',' : '\t';
+        else if (strcmp(t->line, "Decimal_Separator") == 0)
+            l->comma = v[0] == ',';
+        else if (strcmp(t->line, "Delta_X") == 0 && l->delta_x_s == 0) {
+            char *end;
+            char num[64];
+            snprintf(num, sizeof num, "%.*s", (int)strcspn(v, "\t;"), v);
+            for (char *p = num; l->comma && *p; p++)
+                if (*p == ',')
+                    *p = '.';
+            double d = strtod(num, &end);
+            if (end != num && d > 0 && isfinite(d))
+                l->delta_x_s = d;
+        }
+    }
+    while (next_line(t, &st) && is_blank_or_comment(t->line))
+        ;
+    if (st != GR_OK)
+        return st;
+    if (!t->line || !t->line[0])
+        return gr_error(GR_EFORMAT, "%s:%ld: an LVM file with no column names after its header",
+                        t->path, t->lineno);
+    return check_text(t);
+}
+
 /* Which column is time: the sidecar's, else the first with a time column's name. */
 static int
 choose_time_column(text_source *t, const gr_source_opts *o, bool header)
@@ -881,10 +946,20 @@ gr_text_source_open(const char *path, const gr_source_opts *o)
     if (st == GR_OK)
         st = check_text(t);
     bool header = false, pending = false;
+    lvm_info lvm = {0};
+    if (st == GR_OK && strncmp(t->line, "LabVIEW Measurement", 19) == 0)
+        st = read_lvm_header(t, &lvm);
     if (st == GR_OK) {
-        t->delim = find_delim(t->line);
-        t->comma_decimal = t->delim != ',';
+        t->delim = lvm.is_lvm ? lvm.delim : find_delim(t->line);
+        t->comma_decimal = lvm.is_lvm ? lvm.comma : t->delim != ',';
         int n = line_fields(t);
+        /* LVM's last column is a comment, empty on data rows: a trailing separator. */
+        if (lvm.is_lvm && n > 1) {
+            char last[16];
+            field_text(t->fstart[n - 1], t->flen[n - 1], last, sizeof last);
+            if (strcmp(last, "Comment") == 0)
+                n--;
+        }
         if (n > TEXT_MAX_COLUMNS)
             st = gr_error(GR_EFORMAT, "%s:%ld: more than %d columns", path, t->lineno,
                           TEXT_MAX_COLUMNS);
@@ -1032,6 +1107,10 @@ gr_text_source_open(const char *path, const gr_source_opts *o)
     gi->frames = rows;
     if (fs_given > 0) {
         gi->fs_hz = fs_given;
+    } else if (t->time_col < 0 && lvm.delta_x_s > 0) {
+        /* An LVM without an X column: its header's Delta_X is the period. */
+        double fs = 1.0 / lvm.delta_x_s;
+        gi->fs_hz = fabs(fs - nearbyint(fs)) <= 1e-9 * fs ? nearbyint(fs) : fs;
     } else if (t->time_col >= 0) {
         /* The span's ends are each rounded by half the printed resolution q: the rate is
          * known to fs q / span; a whole hertz inside that is the rate the DAQ ran at. */
@@ -1047,9 +1126,10 @@ gr_text_source_open(const char *path, const gr_source_opts *o)
     if (t->ncols == 1)
         snprintf(gi->format, sizeof gi->format, "text, one column");
     else
-        snprintf(gi->format, sizeof gi->format, "text, %s-separated%s",
-                 t->delim == ',' ? "comma" : t->delim == ';' ? "semicolon"
-                 : t->delim == '\t' ? "tab" : "space", t->time_col >= 0 ? ", time column" : "");
+        snprintf(gi->format, sizeof gi->format, "%s, %s-separated%s",
+                 lvm.is_lvm ? "NI LVM" : "text", t->delim == ',' ? "comma"
+                 : t->delim == ';' ? "semicolon" : t->delim == '\t' ? "tab" : "space",
+                 t->time_col >= 0 ? ", time column" : "");
     if (header) {
         int nd = gi->channels;
         if (!(t->name_ptr = gr_malloc((size_t)nd * sizeof *t->name_ptr))

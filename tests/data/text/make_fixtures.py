@@ -45,3 +45,18 @@ write('unnamed_time.csv', ''.join('%s,%s,%s\n' % (dec(t, 0), dec(a, 0), dec(b, 0
                                   for t, a, b in rows + [(i / 1000, round(math.sin(0.7 * i), 6),
                                                           (i % 4) * 0.25 - 0.5)
                                                          for i in range(12, 20)]))
+# NI LVM (LabVIEW's Write To Measurement File): file header and segment header, each closed
+# by ***End_of_Header***, tab-separated; one X column and a trailing Comment column.
+lvm_head = ('LabVIEW Measurement\t\nWriter_Version\t2\nReader_Version\t2\nSeparator\tTab\n'
+            'Decimal_Separator\t%s\nMultiple_Headers\tNo\nX_Columns\t%s\nTime_Pref\tRelative\n'
+            'Operator\tgearrig\nDate\t2026/12/19\nTime\t10:00:00.000\n***End_of_Header***\t\n\n'
+            'Channels\t2\t\nSamples\t12\t12\t\nDate\t2026/12/19\t2026/12/19\t\n'
+            'Time\t10:00:00.000\t10:00:00.000\t\nY_Unit_Label\tg\tg\t\n'
+            'X_Dimension\tTime\tTime\t\nX0\t0.0000000000000000E+0\t0.0000000000000000E+0\t\n'
+            'Delta_X\t%s\t%s\t\n***End_of_Header***\t\n')
+write('labview.lvm', lvm_head % ('.', 'One', '1.000000E-3', '1.000000E-3') +
+      'X_Value\tAI0\tAI1\tComment\n' +
+      ''.join('%s\t%s\t%s\t\n' % (dec(t, 0), dec(a, 0), dec(b, 0)) for t, a, b in rows))
+write('labview_no_x.lvm', lvm_head % (',', 'No', '1,000000E-3', '1,000000E-3') +
+      'AI0\tAI1\tComment\n' +
+      ''.join('%s\t%s\t\n' % (dec(a, 1), dec(b, 1)) for t, a, b in rows))
