@@ -187,7 +187,8 @@ put(bytes *o, const void *p, size_t n)
         o->b = realloc(o->b, o->cap);
         assert_non_null(o->b);
     }
-    memcpy(o->b + o->n, p, n);
+    if (n) /* an empty part (a segment without metadata) may have no buffer yet */
+        memcpy(o->b + o->n, p, n);
     o->n += n;
 }
 
