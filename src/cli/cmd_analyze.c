@@ -478,7 +478,7 @@ batch_one(const char *sidecar, const options *o, batch_slot *b)
     int rc = rec ? gr_recording_open(sidecar, rec) : gr_error(GR_ENOMEM, "out of memory: '%s'",
                                                              sidecar);
     if (rc == GR_OK)
-        rc = cli_recording_speed(rec, &teeth, &rpm);
+        rc = gr_vsensor_recording_speed(rec, &teeth, &rpm);
     double mesh = gr_mesh_freq_hz(teeth, rpm);
     if (rc == GR_OK) {
         gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(mesh, gr_rpm_to_hz(rpm));
