@@ -5,10 +5,18 @@
  * both. Memory does not grow with the recording's length. The comparison of simulation
  * and test (issue 7) calls this rather than the program.
  *
- * The rate. A recording at 4096 Hz is analysed as it is. At another rate fs for which
- * fs / 0.5 Hz is a whole number of samples it is analysed at its own rate with
- * N = fs / 0.5 Hz, the lines falling on the same frequencies without touching the data;
- * otherwise (or with force_resample) it is converted to 4096 Hz with libsamplerate first.
+ * The rate. The block length follows the resolution asked (0.5 Hz by default): at a rate
+ * fs for which fs / resolution is a whole number of samples the recording is analysed at
+ * its own rate with N = fs / resolution, the lines falling on the same frequencies without
+ * touching the data; otherwise (or with force_resample) it is converted to 4096 Hz with
+ * libsamplerate first, N = 4096 / resolution rounded.
+ *
+ * The speed. Unless told otherwise (orders_from), the orders are labelled at the speed
+ * read from the mesh comb of all channels (speed.h), searched within +-speed_search of the
+ * nominal one; a warning gives both speeds when they differ by more than 0.5 %. When no
+ * consistent estimate exists the lines are still read at the nominal speed but none is
+ * claimed (speed.labelled false, speed.reason says why): a sideband is never labelled as
+ * an order.
  * A recording shorter than one block is refused: zero padding would read its tones low.
  * So is one below 16 Hz without whole 0.5 Hz lines (libsamplerate converts by at most 256;
  * fs_hz = 1, cycles per sample, is the report's example, read there its own way).
@@ -32,6 +40,25 @@
 
 #define GR_ANALYSIS_MAX_WARNINGS 48
 
+/* Where the speed that labels the orders comes from. */
+typedef enum {
+    GR_ORDERS_FROM_AUTO = 0, /* a tachometer channel when there is one, else the estimate */
+    GR_ORDERS_FROM_ESTIMATE, /* the speed read from the mesh comb (speed.h) */
+    GR_ORDERS_FROM_NOMINAL,  /* the sidecar's speed, each order searched within speed_tol */
+    GR_ORDERS_FROM_TACHO     /* a tachometer channel (none is read yet: refused) */
+} gr_orders_from;
+
+typedef struct {
+    int source;              /* GR_ORDERS_FROM_ESTIMATE, _NOMINAL or _TACHO: what was used */
+    double nominal_rpm;      /* the sidecar's speed (60 shaft_hz) */
+    double rpm_mean, rpm_min, rpm_max; /* the speed used (a steady estimate: all three equal) */
+    double deviation_rel;    /* rpm_mean / nominal_rpm - 1 */
+    bool labelled;           /* false: no consistent speed, so no line is claimed as an order */
+    int lines;               /* lines the estimate rests on (0 for nominal) */
+    double search;           /* the estimate's search range, +- fraction */
+    char reason[240];        /* why the estimate was refused, "" when it was not */
+} gr_speed_info;
+
 typedef struct {
     double mesh_hz;          /* nominal mesh frequency, > 0 [Hz] */
     double shaft_hz;         /* nominal input shaft frequency, > 0 [Hz] */
@@ -42,11 +69,15 @@ typedef struct {
     gr_denoise_cfg dcfg;     /* the denoiser (default GR_DENOISE_DEFAULTS) */
     bool force_resample;     /* convert to 4096 Hz even when the own rate would do */
     double overlap;          /* of successive blocks, 0..0.9 (default 0.5) */
-    size_t lines;            /* lines shown and the energy band, 1..nfft/2 (default 3200) */
+    size_t lines;            /* lines shown and the energy band, 1..nfft/2; 0: up to 1600 Hz */
+    double resolution_hz;    /* line spacing asked, > 0 (default 0.5); the block is fs / it */
+    gr_orders_from orders_from; /* default GR_ORDERS_FROM_AUTO */
+    double speed_search;     /* the estimate's search range, +- fraction (default 0.10) */
 } gr_analysis_cfg;
 
-#define GR_ANALYSIS_DEFAULTS(mesh, shaft) \
-    {(mesh), (shaft), 5, 3, 0.01, false, GR_DENOISE_DEFAULTS, false, 0.5, GR_SPECTRUM_LINES}
+#define GR_ANALYSIS_DEFAULTS(mesh, shaft)                                                      \
+    {(mesh), (shaft), 5, 3, 0.01, false, GR_DENOISE_DEFAULTS, false, 0.5, 0, 0.5,              \
+     GR_ORDERS_FROM_AUTO, 0.10}
 
 typedef struct gr_analysis gr_analysis;
 
@@ -56,12 +87,15 @@ typedef struct {
     size_t nfft, lines;      /* block length; lines shown (3200: 0-1600 Hz) */
     double df_hz;            /* line spacing, fs / nfft [Hz] */
     size_t averages;         /* blocks averaged */
+    double dof;              /* degrees of freedom of a noise bin (gr_welch_dof) */
     double overlap;          /* their overlap */
     bool resampled;
     long long frames;        /* frames analysed, at fs_hz */
     size_t nch;
     gr_harmonics raw[GR_REC_MAX_CHANNELS], den[GR_REC_MAX_CHANNELS];
-    double rms_raw[GR_REC_MAX_CHANNELS];   /* RMS about the mean [channel unit] */
+    gr_speed_info speed;
+    double rms_raw[GR_REC_MAX_CHANNELS];   /* RMS about the mean, over the recording at its
+                                            * own rate (not after resampling) [channel unit] */
     double rms_den[GR_REC_MAX_CHANNELS];   /* NaN without denoising */
     double sigma[GR_REC_MAX_CHANNELS];     /* the denoiser's noise level, NaN without */
     long long clipped[GR_REC_MAX_CHANNELS];/* samples at integer full scale */

@@ -13,8 +13,15 @@
  * band's mean square (the sum of the RMS spectrum squared over the window's ENBW), counting
  * only a line whose main lobe (2 bins either side) lies inside the band: a line beyond the
  * band is not part of its energy, and counting it gave shares of 1e17 (QA, --lines 10).
- * A line is above the noise floor when its peak exceeds GR_HARM_FLOOR_RATIO times the
- * median of its neighbourhood (see harmonics.c); only such lines decide `dominant`.
+ * A line is above the noise floor when its peak exceeds T times the median of its
+ * neighbourhood, T from gr_detect_ratio (detect.h) for the spectrum's degrees of freedom
+ * (cfg.dof) and the bins searched, so that noise alone is claimed with probability at most
+ * GR_DETECT_ALPHA per line; only such lines decide `dominant`. Sidebands are judged alike.
+ * Beside the peak, every line carries a band-power amplitude (amp_band_rms): the RMS of
+ * the power in the contiguous run of bins around the peak that stand above the detection
+ * level, widened by the Hann main lobe (2 bins) either side and never wider than 0.4 shaft
+ * orders either side, less the noise the band holds. A line whose speed wanders over the
+ * record spreads over several bins, where the peak under-reads and the band does not.
  */
 #ifndef GEARRIG_HARMONICS_H
 #define GEARRIG_HARMONICS_H
@@ -24,8 +31,6 @@
 
 #define GR_HARM_MAX_ORDERS 16
 #define GR_HARM_MAX_SIDEBANDS 5
-/* A line must stand this far over the median of its neighbourhood to be claimed (6 dB). */
-#define GR_HARM_FLOOR_RATIO 2.0
 
 typedef struct {
     double mesh_hz;        /* nominal mesh frequency z1 n1 / 60, > 0 [Hz] */
@@ -34,14 +39,19 @@ typedef struct {
     int sidebands;         /* J, 0..GR_HARM_MAX_SIDEBANDS (default 3) */
     double speed_tol;      /* fraction the true speed may differ from nominal (default 0.01) */
     double band_hz;        /* upper end of the band the energy share is taken in (1600) */
+    double dof;            /* degrees of freedom of a noise bin's power (gr_welch_dof); 2 for
+                            * one block, the default and the most cautious */
+    double alpha;          /* false-alarm probability per line (GR_DETECT_ALPHA) */
 } gr_harmonics_cfg;
 
-#define GR_HARMONICS_DEFAULTS(mesh, shaft) {(mesh), (shaft), 5, 3, 0.01, 1600.0}
+#define GR_HARMONICS_DEFAULTS(mesh, shaft) {(mesh), (shaft), 5, 3, 0.01, 1600.0, 2.0, 0.005}
 
 typedef struct {
     int offset;            /* j: shaft orders from the harmonic, -J..-1, 1..J */
     bool found;            /* false beyond DC or Nyquist */
     double freq_hz, amp_peak;
+    double floor_amp;      /* median of its neighbourhood, main lobe excluded */
+    bool above_floor;      /* found, and amp_peak > detect_ratio floor_amp */
 } gr_sideband;
 
 typedef struct {
@@ -52,7 +62,13 @@ typedef struct {
     double amp_peak;       /* its peak amplitude, scalloping-corrected [signal unit] */
     double amp_rms;        /* amp_peak / sqrt(2) */
     double floor_amp;      /* median of the neighbourhood, main lobe excluded [signal unit] */
-    bool above_floor;      /* found, and amp_peak > GR_HARM_FLOOR_RATIO floor_amp */
+    double detect_ratio;   /* T: the ratio over the floor a claim needs (gr_detect_ratio) */
+    bool above_floor;      /* found, and amp_peak > detect_ratio floor_amp */
+    bool in_rolloff;       /* nominal_hz above fs / 2.56, the usual anti-alias filter's
+                            * pass-band edge: the recorder may have attenuated the line */
+    double amp_band_rms;   /* RMS of the line's power over band_lo_hz..band_hi_hz, the
+                            * noise removed [signal unit] */
+    double band_lo_hz, band_hi_hz; /* the band the line's power was summed over [Hz] */
     bool in_band;          /* found, main lobe inside 0..band_hz: counted in the share */
     gr_sideband sb[2 * GR_HARM_MAX_SIDEBANDS];
     size_t nsb;

@@ -26,6 +26,13 @@ int gr_lsq_fit(const double *x, size_t n, size_t p, const double *y, double *c, 
  * receives the iterations taken. f may return a large finite value for infeasible points. */
 int gr_nelder_mead(double (*f)(const double *x, void *ctx), void *ctx, size_t n, double *x,
                    const double *step, double size_tol, int max_iter, int *iters, double *fmin);
+/* Quantiles of the chi-square distribution with nu > 0 degrees of freedom: the x with
+ * P(X > x) = q (upper tail, 0 < q < 1). NaN for arguments out of range. */
+double gr_chisq_qinv(double q, double nu);
+/* Its upper tail P(X > x). */
+double gr_chisq_q(double x, double nu);
+/* P(X <= k) for X binomial with n trials of probability p. */
+double gr_binomial_p(unsigned k, double p, unsigned n);
 
 /* Discrete wavelet transform of a signal whose length n is a power of two (>= 2). GSL's
  * transform treats the signal as periodic; callers that need clean ends extend it first.

@@ -10,11 +10,13 @@
 #include "gearrig/alloc.h"
 #include "gearrig/error.h"
 
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit.h>
 #include <gsl/gsl_multimin.h>
 #include <gsl/gsl_wavelet.h>
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -22,6 +24,33 @@ void
 gr_numeric_init(void)
 {
     gsl_set_error_handler_off();
+}
+
+double
+gr_chisq_qinv(double q, double nu)
+{
+    gr_numeric_init();
+    if (!(q > 0 && q < 1 && nu > 0))
+        return NAN;
+    return gsl_cdf_chisq_Qinv(q, nu);
+}
+
+double
+gr_chisq_q(double x, double nu)
+{
+    gr_numeric_init();
+    if (!(nu > 0) || isnan(x))
+        return NAN;
+    return gsl_cdf_chisq_Q(x, nu);
+}
+
+double
+gr_binomial_p(unsigned k, double p, unsigned n)
+{
+    gr_numeric_init();
+    if (!(p >= 0 && p <= 1))
+        return NAN;
+    return gsl_cdf_binomial_P(k, p, n);
 }
 
 int

@@ -19,6 +19,7 @@
 #include "gearrig/alloc.h"
 #include "gearrig/analysis.h"
 #include "gearrig/denoise.h"
+#include "gearrig/detect.h"
 #include "gearrig/error.h"
 #include "gearrig/gearset.h"
 #include "gearrig/harmonics.h"
@@ -43,7 +44,10 @@ typedef struct {
     long orders, sidebands;
     double speed_tol;
     double overlap;
-    long lines;
+    long lines;            /* 0: the lines up to 1600 Hz */
+    double resolution_hz, speed_search;
+    int orders_from_ix;    /* the index of "estimate|nominal|tacho", -1 when not given */
+    gr_orders_from orders_from;
     gr_denoise_cfg dcfg;
 } options;
 
@@ -65,16 +69,27 @@ static const cli_option analyze_opts[] = {
     {.name = "sidebands", .kind = CLI_INT, .offset = offsetof(options, sidebands), .min = 0,
      .max = GR_HARM_MAX_SIDEBANDS, .label = "--sidebands J",
      .help = "shaft-order sidebands +-1..J of each (default 3)"},
+    {.name = "orders-from", .kind = CLI_CHOICE, .offset = offsetof(options, orders_from_ix),
+     .choices = "estimate|nominal|tacho", .label = "--orders-from S",
+     .help = "the speed the orders are labelled at: estimate (default: read from the\n"
+             "mesh lines), nominal (the sidecar's), tacho"},
+    {.name = "speed-search", .kind = CLI_REAL, .offset = offsetof(options, speed_search),
+     .min = 0, .max = 0.5, .flags = CLI_MIN_OPEN | CLI_MAX_OPEN, .label = "--speed-search F",
+     .help = "the estimate searches +-F of the sidecar's speed (default 0.1)"},
     {.name = "speed-tol", .kind = CLI_REAL, .offset = offsetof(options, speed_tol), .min = 0,
      .max = 0.5, .flags = CLI_MAX_OPEN, .label = "--speed-tol F",
-     .help = "fraction the speed may be off (default 0.01)"},
+     .help = "with --orders-from nominal: fraction the speed may be off (default 0.01)"},
+    {.name = "resolution", .kind = CLI_REAL, .offset = offsetof(options, resolution_hz),
+     .min = 1e-3, .max = 1e3, .label = "--resolution HZ",
+     .help = "line spacing; the block is fs / HZ samples (default 0.5)"},
     {.name = "resample", .kind = CLI_FLAG, .offset = offsetof(options, force_resample),
      .help = "always convert to 4096 Hz, even when the own rate would do"},
     {.name = "overlap", .kind = CLI_REAL, .offset = offsetof(options, overlap), .min = 0,
      .max = 0.9, .label = "--overlap F", .help = "of successive blocks, 0 to 0.9 (default 0.5)"},
     {.name = "lines", .kind = CLI_INT, .offset = offsetof(options, lines), .min = 1,
      .max = 1L << 24, .label = "--lines N",
-     .help = "lines shown in the CSV and the energy band (default 3200)"},
+     .help = "lines shown in the CSV and the energy band (default: to 1600 Hz,\n"
+             "3200 at 0.5 Hz)"},
     CLI_OPT_CSV(options, csv, "the spectrum: freq_hz, then one column per channel ('-': stdout)"),
     {.name = "scaling", .kind = CLI_CHOICE, .offset = offsetof(options, scaling),
      .choices = "peak|rms|psd", .label = "--scaling S",
@@ -137,6 +152,13 @@ typedef struct {
 } result;
 
 static const char *
+speed_source(int s)
+{
+    return s == GR_ORDERS_FROM_TACHO ? "tacho" : s == GR_ORDERS_FROM_ESTIMATE ? "estimate"
+                                                                              : "nominal";
+}
+
+static const char *
 dominant_name(int d)
 {
     return d == 1 ? "1x" : d == 2 ? "2x" : NULL;
@@ -168,14 +190,21 @@ harmonics_json(gr_json *o, const gr_harmonics *h, double rms, gr_accel_unit u)
          * bin of the window (an upper bound), beyond fs/2 they are null. */
         gr_json_add_bool(e, "found", g->found && g->above_floor);
         gr_json_add_bool(e, "beyond_nyquist", !g->found);
+        gr_json_add_bool(e, "in_rolloff", g->found && g->in_rolloff);
         add_accel(e, "noise_floor", u, g->found ? g->floor_amp : NAN);
+        gr_json_add_number(e, "detect_ratio", g->found ? g->detect_ratio : NAN);
         gr_json_add_number(e, "freq_hz", g->found ? g->freq_hz : NAN);
         add_accel(e, "amp_peak", u, g->found ? g->amp_peak : NAN);
         add_accel(e, "amp_rms", u, g->found ? g->amp_rms : NAN);
+        add_accel(e, "amp_band_rms", u, g->found ? g->amp_band_rms : NAN);
+        gr_json_add_number(e, "band_lo_hz", g->found ? g->band_lo_hz : NAN);
+        gr_json_add_number(e, "band_hi_hz", g->found ? g->band_hi_hz : NAN);
         gr_json *sb = gr_json_add_array(e, "sidebands");
         for (size_t j = 0; j < g->nsb; j++) {
             gr_json *s = gr_json_add_object(sb, NULL);
             gr_json_add_int(s, "shaft_order", g->sb[j].offset);
+            gr_json_add_bool(s, "found", g->sb[j].found && g->sb[j].above_floor);
+            add_accel(s, "noise_floor", u, g->sb[j].found ? g->sb[j].floor_amp : NAN);
             gr_json_add_number(s, "freq_hz", g->sb[j].found ? g->sb[j].freq_hz : NAN);
             add_accel(s, "amp_peak", u, g->sb[j].found ? g->sb[j].amp_peak : NAN);
         }
@@ -207,6 +236,8 @@ write_json(const result *r)
     gr_json_add_number(root, "df_hz", r->a->df_hz);
     gr_json_add_int(root, "averages", (long)r->a->averages);
     gr_json_add_number(root, "overlap", r->a->overlap);
+    gr_json_add_number(root, "noise_dof", r->a->dof);
+    gr_json_add_number(root, "false_alarm_per_line", GR_DETECT_ALPHA);
     gr_json_add_string(root, "window", "hann");
     gr_json_add_string(root, "averaging", "linear");
     gr_json_add_bool(root, "resampled", r->a->resampled);
@@ -214,6 +245,18 @@ write_json(const result *r)
     gr_json_add_number(root, "speed_rpm", r->rpm);
     gr_json_add_number(root, "mesh_freq_hz", r->mesh_hz);
     gr_json_add_number(root, "shaft_freq_hz", r->shaft_hz);
+    const gr_speed_info *sp = &r->a->speed;
+    gr_json *sj = gr_json_add_object(root, "speed");
+    gr_json_add_string(sj, "source", speed_source(sp->source));
+    gr_json_add_number(sj, "rpm_mean", sp->rpm_mean);
+    gr_json_add_number(sj, "rpm_min", sp->rpm_min);
+    gr_json_add_number(sj, "rpm_max", sp->rpm_max);
+    gr_json_add_number(sj, "nominal_rpm", sp->nominal_rpm);
+    gr_json_add_number(sj, "deviation_rel", sp->deviation_rel);
+    gr_json_add_number(sj, "search_rel", sp->search);
+    gr_json_add_int(sj, "lines", sp->lines);
+    gr_json_add_bool(sj, "orders_labelled", sp->labelled);
+    gr_json_add_string(sj, "reason", sp->labelled ? NULL : sp->reason);
     if (rec->gear[0]) {
         gr_json_add_string(root, "gear", rec->gear);
         gr_json_add_string(root, "condition", rec->condition);
@@ -263,8 +306,15 @@ write_text(const result *r)
     printf("analysis: %g Hz%s, N %zu, %zu lines of %g Hz, Hann, %zu averages (%g %% overlap)\n",
            r->a->fs_hz, r->a->resampled ? " (resampled)" : "", r->a->nfft, r->a->lines, r->a->df_hz,
            r->a->averages, 100 * r->a->overlap);
-    printf("mesh: %d teeth at %g rpm, f_mesh %.4f Hz, f_shaft %.4f Hz\n\n", r->teeth, r->rpm,
+    printf("mesh: %d teeth at %g rpm, f_mesh %.4f Hz, f_shaft %.4f Hz\n", r->teeth, r->rpm,
            r->mesh_hz, r->shaft_hz);
+    const gr_speed_info *sp = &r->a->speed;
+    if (!sp->labelled)
+        printf("speed: orders not labelled (%s)\n\n", sp->reason);
+    else
+        printf("speed: %.2f rpm (%s, %+.2f %% from the sidecar's), f_mesh %.4f Hz\n\n",
+               sp->rpm_mean, speed_source(sp->source), 100 * sp->deviation_rel,
+               r->teeth * sp->rpm_mean / 60);
     for (size_t c = 0; c < rec->nch; c++) {
         const char *u = gr_accel_unit_name(rec->ch[c].unit);
         for (int pass = 0; pass < (r->o->denoise ? 2 : 1); pass++) {
@@ -272,14 +322,18 @@ write_text(const result *r)
             printf("%s (%s, %s)%s: RMS %.5g %s, 0-%g Hz RMS %.5g %s\n", rec->ch[c].name,
                    rec->ch[c].location, rec->ch[c].direction, pass ? " denoised" : "",
                    pass ? r->a->rms_den[c] : r->a->rms_raw[c], u, h->band_hz, h->band_rms, u);
-            printf("  %-5s %12s %14s %14s\n", "order", "freq [Hz]", "peak", "rms");
+            printf("  %-5s %12s %14s %14s %14s\n", "order", "freq [Hz]", "peak", "rms",
+                   "band rms");
             for (size_t k = 0; k < h->n; k++) {
                 const gr_harmonic *g = &h->h[k];
                 if (g->found)
-                    printf("  %-5d %12.3f %14.6g %14.6g%s\n", g->order, g->freq_hz, g->amp_peak,
-                           g->amp_rms, g->above_floor ? "" : "  not above the noise floor");
+                    printf("  %-5d %12.3f %14.6g %14.6g %14.6g%s%s\n", g->order, g->freq_hz,
+                           g->amp_peak, g->amp_rms, g->amp_band_rms,
+                           g->above_floor ? "" : r->a->speed.labelled ? "  not above the noise floor"
+                                                                      : "  not labelled",
+                           g->in_rolloff ? "  (in the anti-alias roll-off, above fs/2.56)" : "");
                 else
-                    printf("  %-5d %12s %14s %14s\n", g->order, "beyond fs/2", "-", "-");
+                    printf("  %-5d %12s %14s %14s %14s\n", g->order, "beyond fs/2", "-", "-", "-");
             }
             /* Never "nan": a share or a verdict that cannot be had is said in words. */
             if (isfinite(h->share_1x_2x))
@@ -392,6 +446,9 @@ analyze(const char *sidecar, const options *o)
     cfg.force_resample = o->force_resample;
     cfg.overlap = o->overlap;
     cfg.lines = (size_t)o->lines;
+    cfg.resolution_hz = o->resolution_hz;
+    cfg.speed_search = o->speed_search;
+    cfg.orders_from = o->orders_from;
     if ((rc = gr_analysis_run(rec, &cfg, &an)) != GR_OK)
         goto out;
     r.an = an;
@@ -415,7 +472,8 @@ cmd_analyze(int argc, char **argv)
 {
     options o = {.scaling = GR_SPEC_AMP_PEAK, .threshold = GR_THRESHOLD_HARD,
                  .dcfg = GR_DENOISE_DEFAULTS, .orders = 5, .sidebands = 3, .speed_tol = 0.01,
-                 .overlap = 0.5, .lines = GR_SPECTRUM_LINES};
+                 .overlap = 0.5, .lines = 0, .resolution_hz = 0.5,
+                 .speed_search = 0.10, .orders_from = GR_ORDERS_FROM_AUTO, .orders_from_ix = -1};
     int first, st = cli_opts_parse(&analyze_cmd, argc, argv, &o, &first);
     if (st != CLI_OPTS_GO)
         return st;
@@ -423,6 +481,11 @@ cmd_analyze(int argc, char **argv)
         return cli_usage_error("analyze", "--wavelet is FAMILY:ORDER (daubechies:20): '%s'",
                                o.wavelet);
     o.dcfg.rule = (gr_threshold_rule)o.threshold;
+    /* The index of "estimate|nominal|tacho" into gr_orders_from (0 is auto: estimate). */
+    if (o.orders_from_ix >= 0)
+        o.orders_from = o.orders_from_ix == 0   ? GR_ORDERS_FROM_ESTIMATE
+                        : o.orders_from_ix == 1 ? GR_ORDERS_FROM_NOMINAL
+                                                : GR_ORDERS_FROM_TACHO;
     if (o.schema) {
         print_schema();
         return CLI_EXIT_OK;

@@ -13,6 +13,7 @@
 
 #include "report_parts.h"
 
+#include "gearrig/detect.h"
 #include "gearrig/error.h"
 #include "gearrig/gearsys.h"
 #include "gearrig/replace.h"
@@ -142,7 +143,9 @@ run_example(example *e)
         if (rc == GR_OK)
             rc = gr_spectrum_result(sp, GR_SPEC_AMP_PEAK, e->spec + c * bins, bins);
         gr_spectrum_destroy(sp);
-        gr_harmonics_cfg hc = {e->mesh, e->shaft, EXAMPLE_ORDERS, 1, 0.01, e->rec.fs_hz / 2.0};
+        /* One block: 2 degrees of freedom per noise bin. */
+        gr_harmonics_cfg hc = {e->mesh, e->shaft, EXAMPLE_ORDERS, 1, 0.01, e->rec.fs_hz / 2.0,
+                               2.0, GR_DETECT_ALPHA};
         if (rc == GR_OK)
             rc = gr_harmonics_find(e->spec + c * bins, bins, e->df, &hc, &e->h[c]);
     }

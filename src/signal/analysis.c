@@ -9,8 +9,10 @@
 #include "gearrig/analysis.h"
 
 #include "gearrig/alloc.h"
+#include "gearrig/detect.h"
 #include "gearrig/error.h"
 #include "gearrig/resample.h"
+#include "gearrig/speed.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -19,6 +21,9 @@
 #include <string.h>
 
 #define DF_HZ (GR_SPECTRUM_FS_HZ / GR_SPECTRUM_NFFT) /* 0.5 Hz, the paper's line spacing */
+#define BAND_HZ 1600.0 /* the band shown by default: the paper's 3200 lines of 0.5 Hz */
+/* A warning names both speeds when the estimate is further than this from the sidecar's. */
+#define SPEED_WARN_REL 0.005
 #define READ_FRAMES 4096
 /* Spectrum points held at once over all channels (raw and denoised), about 36 bytes each
  * (block, window, FFT input, half-spectrum output and sums): 2^26, ~2.4 GB, the most one
@@ -103,7 +108,6 @@ feed(void *user, const double *x, size_t n)
         int rc = gr_spectrum_push(a->raw[c], x + c, n, nch);
         if (rc != GR_OK)
             return rc;
-        moments_add(&a->m_raw[c], x + c, n, nch);
         if (a->dn[c] && (rc = gr_denoiser_push(a->dn[c], x + c, n, nch)) != GR_OK)
             return rc;
     }
@@ -145,7 +149,11 @@ gr_analysis_spectrum(const gr_analysis *a, size_t ch, bool denoised, gr_spec_sca
 static int
 plan(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r)
 {
-    double n_own = rec->fs_hz / DF_HZ;
+    double res = cfg->resolution_hz;
+    if (!(res > 0) || !isfinite(res))
+        return gr_error(GR_EINVAL, "analysis: the resolution must be a positive number of Hz: "
+                        "'%g'", res);
+    double n_own = rec->fs_hz / res;
     bool own = !cfg->force_resample && fabs(n_own - nearbyint(n_own)) < 1e-9 * n_own
                && n_own >= 16;
     /* libsamplerate converts by at most 256: below 4096 / 256 = 16 Hz (the SpectraQuest
@@ -155,23 +163,31 @@ plan(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r)
     if (!own && rec->fs_hz < fs_min_hz)
         return gr_error(GR_EINVAL, "sample rate too low to analyse: %g Hz, need >= %g Hz "
                         "(or >= %g Hz with whole %g Hz lines): '%s'", rec->fs_hz, fs_min_hz,
-                        16 * DF_HZ, DF_HZ, rec->sidecar);
+                        16 * res, res, rec->sidecar);
+    double n_rs = nearbyint(GR_SPECTRUM_FS_HZ / res);
+    if (!own && !(n_rs >= 16 && n_rs <= (double)MAX_POINTS_HELD))
+        return gr_error(GR_EINVAL, "analysis: a resolution of %g Hz at %g Hz needs a block of "
+                        "%.4g points, not 16 to %zu: '%s'", res, GR_SPECTRUM_FS_HZ, n_rs,
+                        MAX_POINTS_HELD, rec->sidecar);
     r->resampled = !own;
     r->fs_hz = own ? rec->fs_hz : GR_SPECTRUM_FS_HZ;
-    r->nfft = own ? (size_t)nearbyint(n_own) : GR_SPECTRUM_NFFT;
+    r->nfft = own ? (size_t)nearbyint(n_own) : (size_t)n_rs;
     r->df_hz = r->fs_hz / (double)r->nfft;
-    if (cfg->lines < 1)
-        return gr_error(GR_EINVAL, "analysis: at least one line must be shown: '%zu'", cfg->lines);
-    r->lines = cfg->lines;
+    if (fabs(r->df_hz - res) > 1e-9 * res)
+        warn(r, "lines of %.9g Hz, the nearest to the %g Hz asked that %g Hz gives", r->df_hz,
+             res, r->fs_hz);
+    /* By default the band the paper shows, 0-1600 Hz, whatever the resolution. */
+    size_t want = cfg->lines ? cfg->lines : (size_t)fmax(1, floor(BAND_HZ / r->df_hz + 1e-9));
+    r->lines = want;
     r->overlap = cfg->overlap;
     if (r->lines > r->nfft / 2) {
         r->lines = r->nfft / 2;
         warn(r, "the analysis rate %g Hz shows only %zu lines (0-%g Hz), not %zu", r->fs_hz,
-             r->lines, (double)r->lines * r->df_hz, cfg->lines);
+             r->lines, (double)r->lines * r->df_hz, want);
     }
     if (r->resampled)
         warn(r, "resampled from %g Hz to %g Hz (libsamplerate, best sinc)%s", rec->fs_hz,
-             r->fs_hz, cfg->force_resample ? " as asked" : ": fs / 0.5 Hz is not whole");
+             r->fs_hz, cfg->force_resample ? " as asked" : ": fs / resolution is not whole");
     size_t spectra = rec->nch * (cfg->denoise ? 2 : 1);
     if ((double)r->nfft * (double)spectra > (double)MAX_POINTS_HELD)
         return gr_error(GR_EINVAL, "analysis: %zu spectra of %zu points (%zu channels at %g Hz) "
@@ -199,6 +215,10 @@ read_all(gr_analysis *a, const gr_recording *rec, gr_rec_reader *rd)
         size_t got = 0;
         if ((rc = gr_rec_reader_read(rd, buf, READ_FRAMES, &got)) != GR_OK || got == 0)
             break;
+        /* RMS over the recording at its own rate: a resampler's filter would remove what
+         * lies above the new Nyquist frequency (QA: 1.645 resampled, 2.317 at its rate). */
+        for (size_t c = 0; c < rec->nch; c++)
+            moments_add(&a->m_raw[c], buf + c, got, rec->nch);
         rc = a->rs ? gr_resampler_push(a->rs, buf, got) : feed(a, buf, got);
         if (rc != GR_OK)
             break;
@@ -210,6 +230,65 @@ read_all(gr_analysis *a, const gr_recording *rec, gr_rec_reader *rd)
         if (a->dn[c])
             rc = gr_denoiser_finish(a->dn[c]);
     return rc;
+}
+
+/* No line is claimed as an order: the values stay (upper bounds at the nominal speed). */
+static void
+unlabel(gr_harmonics *h)
+{
+    for (size_t k = 0; k < h->n; k++) {
+        h->h[k].above_floor = false;
+        for (size_t j = 0; j < h->h[k].nsb; j++)
+            h->h[k].sb[j].above_floor = false;
+    }
+    h->dominant = 0;
+}
+
+/* The speed the orders are labelled at (analysis.h), as a ratio to the nominal one. */
+static int
+label_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *amp, size_t nb,
+            gr_analysis_result *r, double *ratio)
+{
+    gr_speed_info *sp = &r->speed;
+    sp->nominal_rpm = 60 * cfg->shaft_hz;
+    sp->search = cfg->speed_search;
+    sp->labelled = true;
+    *ratio = 1.0;
+    if (cfg->orders_from == GR_ORDERS_FROM_TACHO)
+        return gr_error(GR_EINVAL, "--orders-from tacho needs a tachometer channel (kind = "
+                        "tacho), which this version does not read: '%s'", rec->sidecar);
+    if (cfg->orders_from == GR_ORDERS_FROM_NOMINAL) {
+        sp->source = GR_ORDERS_FROM_NOMINAL;
+    } else {
+        const double *spec[GR_REC_MAX_CHANNELS];
+        for (size_t c = 0; c < rec->nch; c++)
+            spec[c] = amp + c * nb;
+        gr_speed_cfg sc = {cfg->mesh_hz, cfg->shaft_hz, cfg->orders, cfg->speed_search,
+                           r->dof > 0 ? r->dof : 2, GR_DETECT_ALPHA};
+        gr_speed_est e;
+        int rc = gr_speed_estimate(spec, rec->nch, nb, r->df_hz, &sc, &e);
+        if (rc != GR_OK)
+            return rc;
+        sp->source = GR_ORDERS_FROM_ESTIMATE;
+        sp->lines = e.lines;
+        if (e.ok) {
+            *ratio = e.ratio;
+        } else {
+            sp->source = GR_ORDERS_FROM_NOMINAL;
+            sp->labelled = false;
+            snprintf(sp->reason, sizeof sp->reason, "%s", e.reason);
+            warn(r, "no speed could be read from the mesh lines (%s): the orders are not "
+                 "labelled; --orders-from nominal labels them at the sidecar's %g rpm",
+                 e.reason, sp->nominal_rpm);
+        }
+    }
+    sp->rpm_mean = sp->rpm_min = sp->rpm_max = sp->nominal_rpm * *ratio;
+    sp->deviation_rel = *ratio - 1;
+    if (fabs(sp->deviation_rel) > SPEED_WARN_REL)
+        warn(r, "the speed read from the mesh lines, %.2f rpm, differs from the sidecar's "
+             "%g rpm by %+.2f %%: the orders are labelled at %.2f rpm", sp->rpm_mean,
+             sp->nominal_rpm, 100 * sp->deviation_rel, sp->rpm_mean);
+    return GR_OK;
 }
 
 int
@@ -245,20 +324,37 @@ gr_analysis_run(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis
     if (rc == GR_OK)
         rc = read_all(a, rec, rd);
     size_t nb = r->nfft / 2 + 1;
-    if (rc == GR_OK && !(amp = gr_malloc(nb * sizeof *amp)))
+    if (rc == GR_OK && !(amp = gr_malloc(nb * rec->nch * sizeof *amp)))
         rc = gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
-    gr_harmonics_cfg hc = GR_HARMONICS_DEFAULTS(cfg->mesh_hz, cfg->shaft_hz);
+    if (rc == GR_OK) {
+        r->averages = gr_spectrum_averages(a->raw[0]);
+        size_t keep = (size_t)llround(cfg->overlap * (double)r->nfft);
+        r->dof = gr_welch_dof(r->nfft, r->nfft > keep ? r->nfft - keep : 1, r->averages);
+    }
+    for (size_t c = 0; c < rec->nch && rc == GR_OK; c++)
+        rc = gr_spectrum_result(a->raw[c], GR_SPEC_AMP_PEAK, amp + c * nb, nb);
+    double ratio = 1.0;
+    if (rc == GR_OK)
+        rc = label_speed(rec, cfg, amp, nb, r, &ratio);
+    gr_harmonics_cfg hc = GR_HARMONICS_DEFAULTS(cfg->mesh_hz * ratio, cfg->shaft_hz * ratio);
     hc.orders = cfg->orders;
     hc.sidebands = cfg->sidebands;
-    hc.speed_tol = cfg->speed_tol;
+    /* At an estimated speed each order is looked for within (2 + k) bins of k times it;
+     * at the nominal one within the speed tolerance, as before. */
+    hc.speed_tol = r->speed.source == GR_ORDERS_FROM_NOMINAL ? cfg->speed_tol : 0;
     hc.band_hz = (double)r->lines * r->df_hz;
-    if (rc == GR_OK)
-        r->averages = gr_spectrum_averages(a->raw[0]);
+    hc.dof = r->dof > 0 ? r->dof : 2;
+    hc.alpha = GR_DETECT_ALPHA;
     for (size_t c = 0; c < rec->nch && rc == GR_OK; c++) {
         for (int pass = 0; pass < (cfg->denoise ? 2 : 1) && rc == GR_OK; pass++) {
-            rc = gr_spectrum_result(pass ? a->den[c] : a->raw[c], GR_SPEC_AMP_PEAK, amp, nb);
+            double *sp = amp + c * nb;
+            if (pass) /* the raw spectrum is not needed again once its harmonics are read */
+                rc = gr_spectrum_result(a->den[c], GR_SPEC_AMP_PEAK, sp, nb);
+            gr_harmonics *h = pass ? &r->den[c] : &r->raw[c];
             if (rc == GR_OK)
-                rc = gr_harmonics_find(amp, nb, r->df_hz, &hc, pass ? &r->den[c] : &r->raw[c]);
+                rc = gr_harmonics_find(sp, nb, r->df_hz, &hc, h);
+            if (rc == GR_OK && !r->speed.labelled)
+                unlabel(h);
         }
         r->rms_raw[c] = moments_rms(&a->m_raw[c]);
         r->rms_den[c] = cfg->denoise ? moments_rms(&a->m_den[c]) : NAN;

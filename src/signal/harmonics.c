@@ -8,7 +8,9 @@
  */
 #include "gearrig/harmonics.h"
 
+#include "gearrig/detect.h"
 #include "gearrig/error.h"
+#include "gearrig/numeric.h"
 #include "gearrig/spectrum.h"
 #include "gearrig/units.h"
 
@@ -69,7 +71,8 @@ sort_small(double *w, size_t n)
  * out the line's own main lobe and its scalloped shoulders (3 bins either side; the Hann
  * main lobe is 2 bins wide either side). */
 static double
-local_floor(const double *amp, size_t nbins, double df_hz, double freq_hz, double halfw_hz)
+local_floor(const double *amp, size_t nbins, double df_hz, double freq_hz, double halfw_hz,
+            size_t *count)
 {
     double w[256];
     long m = lround(freq_hz / df_hz), hw = lround(ceil(halfw_hz / df_hz));
@@ -80,7 +83,79 @@ local_floor(const double *amp, size_t nbins, double df_hz, double freq_hz, doubl
         if (labs(k - m) > 3 && k >= 0 && k < (long)nbins)
             w[n++] = amp[k];
     sort_small(w, n);
+    *count = n;
     return n ? w[n / 2] : 0;
+}
+
+/* Bins gr_hann_tone searches between lo_hz and hi_hz. */
+static size_t
+bins_searched(size_t nbins, double df_hz, double lo_hz, double hi_hz)
+{
+    double klo = fmax(ceil(lo_hz / df_hz), 1), khi = fmin(floor(hi_hz / df_hz), (double)nbins - 2);
+    return khi >= klo ? (size_t)(khi - klo) + 1 : 1;
+}
+
+/* gr_detect_ratio, remembered for the few (M, n) pairs one spectrum asks about. */
+typedef struct {
+    size_t m, n;
+    double t;
+} ratio_memo;
+
+typedef struct {
+    ratio_memo e[16];
+    size_t used;
+    double dof, alpha;
+} ratio_cache;
+
+static double
+ratio_for(ratio_cache *c, size_t m, size_t n)
+{
+    for (size_t i = 0; i < c->used; i++)
+        if (c->e[i].m == m && c->e[i].n == n)
+            return c->e[i].t;
+    double t = gr_detect_ratio(c->dof, m, n, c->alpha);
+    if (c->used < sizeof c->e / sizeof c->e[0])
+        c->e[c->used++] = (ratio_memo){m, n, t};
+    return t;
+}
+
+/* The band-power amplitude of the line whose corrected peak is at h->freq_hz and which
+ * belongs at centre_hz: the run of bins from its peak bin that stand above level, never
+ * further than half a shaft order from centre_hz (where the first sidebands' own spread
+ * begins), widened by the main lobe (2 bins), less the band's noise (noise_pow per bin, in
+ * amp^2 units). The level and the noise come from a floor 1.5 shaft orders either side,
+ * not from the line's close neighbourhood, which a spread line fills. */
+static void
+band_power(const double *amp, size_t nbins, double df_hz, double centre_hz, double half_hz,
+           double level, double noise_pow, gr_harmonic *h)
+{
+    long m = lround(h->freq_hz / df_hz);
+    long lim_lo = lround(ceil((centre_hz - half_hz) / df_hz));
+    long lim_hi = lround(floor((centre_hz + half_hz) / df_hz));
+    if (lim_lo > m - 2)
+        lim_lo = m - 2;
+    if (lim_hi < m + 2)
+        lim_hi = m + 2;
+    long lo = m, hi = m;
+    while (lo - 1 >= lim_lo && amp[lo - 1 < 0 ? 0 : lo - 1] > level)
+        lo--;
+    while (hi + 1 <= lim_hi && hi + 1 < (long)nbins && amp[hi + 1] > level)
+        hi++;
+    lo = lo - 2 < lim_lo ? lim_lo : lo - 2;
+    hi = hi + 2 > lim_hi ? lim_hi : hi + 2;
+    if (lo < 1)
+        lo = 1;
+    if (hi > (long)nbins - 2)
+        hi = (long)nbins - 2;
+    double p = 0;
+    for (long k = lo; k <= hi; k++)
+        p += amp[k] * amp[k];
+    p -= (double)(hi - lo + 1) * noise_pow;
+    /* amp^2 summed over a tone's kernel is ENBW A^2; its mean square is A^2 / 2. */
+    double ms = p / (2 * GR_HANN_ENBW_BINS);
+    h->amp_band_rms = ms > 0 ? sqrt(ms) : 0;
+    h->band_lo_hz = (double)lo * df_hz;
+    h->band_hi_hz = (double)hi * df_hz;
 }
 
 /* gr_hann_tone, and how far the peak stands above the median bin of its window. */
@@ -120,6 +195,13 @@ gr_harmonics_find(const double *amp, size_t nbins, double df_hz, const gr_harmon
     if (!(cfg->speed_tol >= 0 && cfg->speed_tol < 0.5))
         return gr_error(GR_EINVAL, "harmonics: speed tolerance must be 0 to 0.5: '%g'",
                         cfg->speed_tol);
+    if (!(cfg->dof > 0) || !(cfg->alpha > 0 && cfg->alpha < 1))
+        return gr_error(GR_EINVAL, "harmonics: degrees of freedom must be > 0 and the false-alarm "
+                        "probability in (0, 1): '%g'", cfg->dof);
+    ratio_cache rc = {.dof = cfg->dof, .alpha = cfg->alpha};
+    /* Mean over median of chi2_nu / nu: the noise power of a bin from its floor. */
+    double mean_over_median = cfg->dof / gr_chisq_qinv(0.5, cfg->dof);
+    double rolloff_hz = 2 * (double)(nbins - 1) * df_hz / 2.56;
     double nyq_hz = (double)(nbins - 1) * df_hz;
     /* Windows never reach the next sideband (0.4 f_shaft) and never shrink below the
      * Hann main lobe's half width (2 bins), inside which the peak bin must lie. */
@@ -154,13 +236,20 @@ gr_harmonics_find(const double *amp, size_t nbins, double df_hz, const gr_harmon
             != GR_OK)
             continue;
         h->found = true;
+        h->in_rolloff = centre > rolloff_hz;
         h->amp_rms = h->amp_peak / sqrt(2.0);
         /* The floor from at least 8 bins either side beyond the shoulders, and no wider than
          * the cap, so the shaft sidebands (1 shaft order away) stay out of it. A silent
          * channel (peak 0, floor 0) or a line in noise is then not claimed. */
-        h->floor_amp = local_floor(amp, nbins, df_hz, h->freq_hz, fmax(cap, 12 * df_hz));
-        h->above_floor = h->amp_peak > GR_HARM_FLOOR_RATIO * h->floor_amp;
+        size_t nf = 0;
+        h->floor_amp = local_floor(amp, nbins, df_hz, h->freq_hz, fmax(cap, 12 * df_hz), &nf);
+        h->detect_ratio = ratio_for(&rc, bins_searched(nbins, df_hz, centre - w, centre + w), nf);
+        h->above_floor = h->amp_peak > h->detect_ratio * h->floor_amp;
         h->in_band = h->freq_hz + 2 * df_hz <= cfg->band_hz;
+        size_t nw = 0;
+        double wide = local_floor(amp, nbins, df_hz, centre, 1.5 * cfg->shaft_hz * ratio, &nw);
+        band_power(amp, nbins, df_hz, centre, fmax(0.5 * cfg->shaft_hz * ratio, 2 * df_hz),
+                   ratio_for(&rc, 1, nw) * wide, wide * wide * mean_over_median, h);
         for (int j = -cfg->sidebands; j <= cfg->sidebands; j++) {
             if (j == 0)
                 continue;
@@ -172,6 +261,13 @@ gr_harmonics_find(const double *amp, size_t nbins, double df_hz, const gr_harmon
                 continue;
             s->found = gr_hann_tone(amp, nbins, df_hz, c - sw, c + sw, &s->freq_hz,
                                     &s->amp_peak) == GR_OK;
+            if (!s->found)
+                continue;
+            size_t ns = 0;
+            s->floor_amp = local_floor(amp, nbins, df_hz, s->freq_hz, fmax(cap, 12 * df_hz), &ns);
+            s->above_floor = s->amp_peak
+                             > ratio_for(&rc, bins_searched(nbins, df_hz, c - sw, c + sw), ns)
+                                   * s->floor_amp;
         }
     }
     /* Band energy: sum of RMS^2 over the band, over the ENBW (each line's power spreads
