@@ -71,11 +71,89 @@ test_streamed_analysis_equals_the_whole_file_spectrum(void **state)
     tu_rmdir(dir);
 }
 
+static void
+test_rms_is_over_the_recording_at_its_own_rate_not_after_resampling(void **state)
+{
+    (void)state;
+    /* 8000 Hz, resampled to 4096 Hz as --resample asks: tones of peak 1 at 375 Hz and at
+     * 3000 Hz, above the new Nyquist frequency. The recording's RMS is
+     * sqrt(1/2 + 1/2) = 1 (0.2 % for the part cycle at the end and float rounding); after
+     * resampling only the 375 Hz tone would remain, 0.707 (QA read such a channel low). */
+    char *dir = tu_tempdir();
+    double fs = 8000;
+    size_t n = (size_t)(fs * 4);
+    double *x = calloc(n, sizeof *x);
+    su_add_tone(x, n, fs, 375.0, 1.0, 0.0);
+    su_add_tone(x, n, fs, 3000.0, 1.0, 0.3);
+    gr_channel_desc ch = {1, "a", "base", "y", GR_UNIT_M_S2, 1.0};
+    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", fs, NULL, NULL, 30,
+                           750, 1, &ch};
+    gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "a.ini"), "a.wav", &wc);
+    assert_non_null(w);
+    assert_int_equal(gr_rec_writer_write(w, x, n), GR_OK);
+    assert_int_equal(gr_rec_writer_commit(w), GR_OK);
+    gr_recording rec;
+    assert_int_equal(gr_recording_open(tu_path(dir, "a.ini"), &rec), GR_OK);
+    gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(375.0, 12.5);
+    cfg.force_resample = true;
+    gr_analysis *an = NULL;
+    assert_int_equal(gr_analysis_run(&rec, &cfg, &an), GR_OK);
+    const gr_analysis_result *res = gr_analysis_get(an);
+    assert_true(res->resampled);
+    if (fabs(res->rms_raw[0] - 1.0) > 2e-3)
+        fail_msg("RMS %.6f, expected 1 (the recording's own)", res->rms_raw[0]);
+    /* The 375 Hz line after resampling still reads 1 within 1 %. */
+    assert_true(fabs(res->raw[0].h[0].amp_peak - 1.0) < 0.01);
+    gr_analysis_free(an);
+    free(x);
+    tu_rmdir(dir);
+}
+
+static void
+test_the_resolution_sets_the_block_and_short_records_get_averages(void **state)
+{
+    (void)state;
+    /* 2 s at 4096 Hz: at 0.5 Hz one 8192-point block; at 2 Hz blocks of 2048 points, 50 %
+     * overlap: (8192 - 2048) / 1024 + 1 = 7 averages, 800 lines to 1600 Hz. */
+    char *dir = tu_tempdir();
+    size_t n = 8192;
+    double *x = calloc(n, sizeof *x);
+    su_add_tone(x, n, 4096, 376.0, 0.5, 0.0);
+    gr_channel_desc ch = {1, "a", "base", "y", GR_UNIT_M_S2, 1.0};
+    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", 4096, NULL, NULL, 30,
+                           750, 1, &ch};
+    gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "a.ini"), "a.wav", &wc);
+    assert_non_null(w);
+    assert_int_equal(gr_rec_writer_write(w, x, n), GR_OK);
+    assert_int_equal(gr_rec_writer_commit(w), GR_OK);
+    gr_recording rec;
+    assert_int_equal(gr_recording_open(tu_path(dir, "a.ini"), &rec), GR_OK);
+    gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(375.0, 12.5);
+    gr_analysis *an = NULL;
+    assert_int_equal(gr_analysis_run(&rec, &cfg, &an), GR_OK);
+    assert_int_equal(gr_analysis_get(an)->averages, 1);
+    tu_assert_near(gr_analysis_get(an)->dof, 2.0, 1e-12);
+    gr_analysis_free(an);
+    cfg.resolution_hz = 2.0;
+    assert_int_equal(gr_analysis_run(&rec, &cfg, &an), GR_OK);
+    const gr_analysis_result *res = gr_analysis_get(an);
+    assert_int_equal(res->nfft, 2048);
+    assert_int_equal(res->averages, 7);
+    assert_int_equal(res->lines, 800);
+    tu_assert_near(res->df_hz, 2.0, 1e-12);
+    assert_true(fabs(res->raw[0].h[0].amp_peak - 0.5) < 0.005);
+    gr_analysis_free(an);
+    free(x);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_streamed_analysis_equals_the_whole_file_spectrum),
+        cmocka_unit_test(test_rms_is_over_the_recording_at_its_own_rate_not_after_resampling),
+        cmocka_unit_test(test_the_resolution_sets_the_block_and_short_records_get_averages),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

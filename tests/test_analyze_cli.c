@@ -123,6 +123,34 @@ test_analyze_json_reads_a_float_wav_with_the_papers_settings(void **state)
         double share = (1.44 + 4.0) / (1.44 + 4.0 + 0.25);
         assert_true(fabs(num(ch, "share_1x_2x") - share) < 0.005 * share);
     }
+    /* The speed read from the lines: 750 rpm x 375.3 / 375 = 750.6 rpm (within 0.05 %),
+     * 0.08 % from the sidecar's 750, under the 0.5 % that warns. */
+    const gr_json *sp = gr_json_get(j, "speed");
+    assert_string_equal(gr_json_string(gr_json_get(sp, "source")), "estimate");
+    assert_true(fabs(num(sp, "rpm_mean") / 750.6 - 1) < 5e-4);
+    assert_true(num(sp, "nominal_rpm") == 750);
+    bool lab = false;
+    assert_true(gr_json_bool(gr_json_get(sp, "orders_labelled"), &lab) && lab);
+    const gr_json *ws = gr_json_get(j, "warnings");
+    for (size_t k = 0; k < gr_json_size(ws); k++)
+        assert_null(strstr(gr_json_string(gr_json_at(ws, k)), "differs from the sidecar"));
+    /* Band-power amplitudes of steady lines equal their peak RMS (1 %); 3x (1125.9 Hz) is
+     * below fs / 2.56 = 1600 Hz, 5x (1876.5 Hz) above it; sidebands carry found (there are
+     * none in these tones). */
+    for (size_t c = 0; c < 2; c++) {
+        const gr_json *h = gr_json_get(gr_json_at(chs, c), "harmonics");
+        for (int k = 0; k < 3; k++) {
+            const gr_json *e = gr_json_at(h, (size_t)k);
+            double want = (double)(c + 1) * amp[k] / sqrt(2.0);
+            assert_true(fabs(num(e, "amp_band_rms") / want - 1) < 0.01);
+            bool roll = true, sf = true;
+            assert_true(gr_json_bool(gr_json_get(e, "in_rolloff"), &roll) && !roll);
+            const gr_json *sb = gr_json_at(gr_json_get(e, "sidebands"), 0);
+            assert_true(gr_json_bool(gr_json_get(sb, "found"), &sf) && !sf);
+        }
+        bool roll = false;
+        assert_true(gr_json_bool(gr_json_get(gr_json_at(h, 4), "in_rolloff"), &roll) && roll);
+    }
     const gr_json *ch0 = gr_json_at(chs, 0);
     assert_string_equal(gr_json_string(gr_json_get(ch0, "name")), "driven-y");
     assert_string_equal(gr_json_string(gr_json_get(ch0, "location")), "output-bearing-cover");
@@ -689,10 +717,48 @@ test_a_rate_below_16_hz_is_refused_naming_the_sidecar(void **state)
     tu_run_free(&r);
 }
 
+/* The speed options: a bad value is a usage error naming it; a tachometer asked for where
+ * the sidecar has none is a runtime error naming the sidecar; nominal labels at the
+ * sidecar's speed (the stand-ins run at it: the same dominant order either way). */
+static void
+test_speed_options_are_checked_and_nominal_agrees_on_the_stand_ins(void **state)
+{
+    (void)state;
+    tu_result r = tu_run("analyze", "--speed-search", "0.7", "rigdata/gmbp-1.ini", NULL);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "'0.7'");
+    tu_run_free(&r);
+    r = tu_run("analyze", "--orders-from", "guess", "rigdata/gmbp-1.ini", NULL);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "'guess'");
+    tu_run_free(&r);
+    r = tu_run("analyze", "--resolution", "0", "rigdata/gmbp-1.ini", NULL);
+    assert_int_equal(r.status, 2);
+    tu_run_free(&r);
+    r = tu_run("analyze", "--orders-from", "tacho", "rigdata/gmbp-1.ini", NULL);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "tachometer");
+    tu_assert_contains(r.err, "gmbp-1.ini");
+    tu_run_free(&r);
+    gr_json *a = run_json("rigdata/gmbp-1.ini", NULL), *b = run_json("rigdata/gmbp-1.ini",
+                                                                        "--orders-from=nominal");
+    const gr_json *ca = gr_json_get(a, "channels"), *cb = gr_json_get(b, "channels");
+    for (size_t c = 0; c < gr_json_size(ca); c++) {
+        const char *da = gr_json_string(gr_json_get(gr_json_at(ca, c), "dominant"));
+        const char *db = gr_json_string(gr_json_get(gr_json_at(cb, c), "dominant"));
+        assert_true((!da && !db) || (da && db && strcmp(da, db) == 0));
+    }
+    assert_string_equal(gr_json_string(gr_json_get(gr_json_get(b, "speed"), "source")),
+                        "nominal");
+    gr_json_free(a);
+    gr_json_free(b);
+}
+
 int
 main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_speed_options_are_checked_and_nominal_agrees_on_the_stand_ins),
         cmocka_unit_test(test_analyze_json_reads_a_float_wav_with_the_papers_settings),
         cmocka_unit_test(test_json_accelerations_are_in_m_s2_with_the_old_keys_in_the_channel_unit),
         cmocka_unit_test(test_mesh_frequency_comes_from_the_gear_config_and_condition),

@@ -515,10 +515,74 @@ test_the_report_folder_follows_the_umask_and_its_command_can_be_pasted_back(void
     tu_rmdir(dir);
 }
 
+/* A test recording in g: the report's spectra CSV and figures say m/s^2, so its values
+ * must be 9.80665 times the g values `gearrig analyze` reads from the same recording
+ * (reference: standard gravity, ISO 80000-3). The stand-in gmbp-1 is re-described in g with
+ * its scale divided by 9.80665 (490.3325 / 9.80665 = 50 exactly), the same samples. */
+static void
+test_a_g_recording_is_shown_in_m_s2_in_the_spectra_csv(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    char cwd[1024], text[4000];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    snprintf(text, sizeof text,
+             "[recording]\nfile = %s/rigdata/gmbp-1.wav\nprovenance = synthetic\nsource = t\n"
+             "fs_hz = 4096\ngear = %s/configs/gmbp.ini\ncondition = 1\n"
+             "[channel.1]\nname = px\nlocation = input-bearing-cover\ndirection = x\nunit = g\n"
+             "scale = 50\n", cwd, cwd);
+    tu_write(tu_path(dir, "g.ini"), text);
+    snprintf(text, sizeof text,
+             "[session]\nname = t\ntitle = t\n[setup.1]\nlabel = GMBP 1\n"
+             "gear = %s/configs/gmbp.ini\ncondition = 1\ntest = %s\n", cwd, tu_path(dir, "g.ini"));
+    tu_write(tu_path(dir, "s.ini"), text);
+    char out[600], s_ini[600], g_ini[600], csv[600];
+    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(s_ini, sizeof s_ini, "%s", tu_path(dir, "s.ini"));
+    snprintf(g_ini, sizeof g_ini, "%s", tu_path(dir, "g.ini"));
+    snprintf(csv, sizeof csv, "%s", tu_path(dir, "g.csv"));
+    tu_result r = tu_run("report", s_ini, "-o", out, NULL);
+    if (r.status != 0)
+        fail_msg("report failed: %s", r.err);
+    tu_run_free(&r);
+    r = tu_run("analyze", g_ini, "--csv", csv, NULL);
+    assert_int_equal(r.status, 0);
+    tu_run_free(&r);
+    char *rep = tu_read(tu_path(dir, "out/spectra-gmbp-1.csv")), *ana = tu_read(csv);
+    assert_non_null(rep);
+    assert_non_null(ana);
+    tu_assert_contains(rep, "test_input-bearing-cover_x_amp_peak_m_s2");
+    tu_assert_contains(ana, "px_amp_peak_g");
+    /* Row by row: report "f,sim,test" against analyze "f,g". */
+    char *p = strchr(rep, '\n') + 1, *q = strchr(ana, '\n') + 1;
+    size_t rows = 0;
+    while (*p && *q) {
+        double f1, sim, test, f2, g;
+        if (sscanf(p, "%lf,%lf,%lf", &f1, &sim, &test) != 3 || sscanf(q, "%lf,%lf", &f2, &g) != 2)
+            break;
+        tu_assert_near(f1, f2, 1e-6);
+        if (fabs(test - 9.80665 * g) > 1e-7 * 9.80665 * g + 1e-30)
+            fail_msg("%g Hz: %.9g m/s^2 in the report, %.9g g in analyze (x 9.80665 = %.9g)", f1,
+                     test, g, 9.80665 * g);
+        rows++;
+        p = strchr(p, '\n');
+        q = strchr(q, '\n');
+        if (!p || !q)
+            break;
+        p++;
+        q++;
+    }
+    assert_int_equal(rows, 3201);
+    free(rep);
+    free(ana);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_a_g_recording_is_shown_in_m_s2_in_the_spectra_csv),
         cmocka_unit_test(
             test_report_writes_every_figure_and_its_numbers_and_claims_guard_the_verdicts),
         cmocka_unit_test(test_missing_summary_and_bad_session_are_errors),

@@ -36,6 +36,15 @@ report_spectra(const char *dir, const setup *s, const char *slug)
         if (rc == GR_OK)
             rc = gr_analysis_spectrum(s->an_test, s->cmp.ch[i].ch_b, false, GR_SPEC_AMP_PEAK,
                                       sb + i * n, n);
+        /* The columns and figures say m/s^2: a channel recorded in g is converted (it held
+         * the g values under the m/s^2 label before). */
+        double ka = s->rec_sim.ch[s->cmp.ch[i].ch_a].unit == GR_UNIT_G ? GR_STANDARD_GRAVITY_M_S2 : 1;
+        double kb = s->rec_test.ch[s->cmp.ch[i].ch_b].unit == GR_UNIT_G ? GR_STANDARD_GRAVITY_M_S2
+                                                                        : 1;
+        for (size_t k = 0; rc == GR_OK && k < n; k++) {
+            sa[i * n + k] *= ka;
+            sb[i * n + k] *= kb;
+        }
     }
     char path[4096];
     snprintf(path, sizeof path, "%s/spectra-%s.csv", dir, slug);
@@ -133,6 +142,13 @@ report_time_figure(const char *dir, const setup *s, const char *slug, bool *made
         rc = read_channel(&s->rec_test, cb, x, n);
     if (rc == GR_OK)
         rc = read_channel(&s->rec_sim, ca, z, n);
+    /* In m/s^2, as the axis says, whatever unit each was recorded in. */
+    double kx = s->rec_test.ch[cb].unit == GR_UNIT_G ? GR_STANDARD_GRAVITY_M_S2 : 1;
+    double kz = s->rec_sim.ch[ca].unit == GR_UNIT_G ? GR_STANDARD_GRAVITY_M_S2 : 1;
+    for (size_t i = 0; rc == GR_OK && i < n; i++) {
+        x[i] *= kx;
+        z[i] *= kz;
+    }
     gr_denoise_cfg dc = GR_DENOISE_DEFAULTS;
     gr_denoise_info info;
     if (rc == GR_OK)

@@ -73,11 +73,9 @@ false_alarm(double t, double nu, double m, const double *q, const double *wt)
     return p;
 }
 
-double
-gr_detect_ratio(double nu, size_t m_search, size_t n_floor, double alpha)
+static double
+detect_ratio(double nu, size_t m_search, size_t n_floor, double alpha)
 {
-    if (!(nu > 0) || m_search < 1 || n_floor < 1 || !(alpha > 0 && alpha < 1))
-        return NAN;
     double n = floor((double)n_floor / 1.5);
     if (n < 1)
         n = 1;
@@ -97,7 +95,7 @@ gr_detect_ratio(double nu, size_t m_search, size_t n_floor, double alpha)
     double lo = 1, hi = 1e3, m = (double)m_search;
     if (false_alarm(lo, nu, m, q, wt) <= alpha)
         return lo;
-    for (int it = 0; it < 60; it++) {
+    for (int it = 0; it < 36; it++) { /* 1000^(2^-36): the ratio to 1e-10 */
         double mid = sqrt(lo * hi);
         if (false_alarm(mid, nu, m, q, wt) > alpha)
             lo = mid;
@@ -105,4 +103,31 @@ gr_detect_ratio(double nu, size_t m_search, size_t n_floor, double alpha)
             hi = mid;
     }
     return hi;
+}
+
+/* Each ratio costs a few milliseconds (400 tail probabilities per bisection step), and an
+ * analysis asks for the same few again and again: remembered per thread. */
+#define MEMO 64
+typedef struct {
+    double nu, alpha, t;
+    size_t m, n;
+} memo;
+
+double
+gr_detect_ratio(double nu, size_t m_search, size_t n_floor, double alpha)
+{
+    static _Thread_local memo cache[MEMO];
+    static _Thread_local size_t used, next;
+    if (!(nu > 0) || m_search < 1 || n_floor < 1 || !(alpha > 0 && alpha < 1))
+        return NAN;
+    for (size_t i = 0; i < used; i++)
+        if (cache[i].nu == nu && cache[i].alpha == alpha && cache[i].m == m_search
+            && cache[i].n == n_floor)
+            return cache[i].t;
+    double t = detect_ratio(nu, m_search, n_floor, alpha);
+    cache[next] = (memo){nu, alpha, t, m_search, n_floor};
+    next = (next + 1) % MEMO;
+    if (used < MEMO)
+        used++;
+    return t;
 }

@@ -238,18 +238,21 @@ gr_harmonics_find(const double *amp, size_t nbins, double df_hz, const gr_harmon
         h->found = true;
         h->in_rolloff = centre > rolloff_hz;
         h->amp_rms = h->amp_peak / sqrt(2.0);
-        /* The floor from at least 8 bins either side beyond the shoulders, and no wider than
-         * the cap, so the shaft sidebands (1 shaft order away) stay out of it. A silent
+        /* The floor: the median bin within 1.5 shaft orders (at least 12 bins) either side,
+         * the main lobe and shoulders left out. Wide, because a line whose speed wanders
+         * fills its close neighbourhood (QA: a 4x smeared by 0.2 % ripple was "not above"
+         * a floor made of itself); the shaft sidebands in it are a few bins of many, which
+         * a median barely feels (they raise it: fewer claims, never more). A silent
          * channel (peak 0, floor 0) or a line in noise is then not claimed. */
         size_t nf = 0;
-        h->floor_amp = local_floor(amp, nbins, df_hz, h->freq_hz, fmax(cap, 12 * df_hz), &nf);
+        h->floor_amp = local_floor(amp, nbins, df_hz, h->freq_hz,
+                                   fmax(1.5 * cfg->shaft_hz * ratio, 12 * df_hz), &nf);
         h->detect_ratio = ratio_for(&rc, bins_searched(nbins, df_hz, centre - w, centre + w), nf);
         h->above_floor = h->amp_peak > h->detect_ratio * h->floor_amp;
         h->in_band = h->freq_hz + 2 * df_hz <= cfg->band_hz;
-        size_t nw = 0;
-        double wide = local_floor(amp, nbins, df_hz, centre, 1.5 * cfg->shaft_hz * ratio, &nw);
         band_power(amp, nbins, df_hz, centre, fmax(0.5 * cfg->shaft_hz * ratio, 2 * df_hz),
-                   ratio_for(&rc, 1, nw) * wide, wide * wide * mean_over_median, h);
+                   ratio_for(&rc, 1, nf) * h->floor_amp,
+                   h->floor_amp * h->floor_amp * mean_over_median, h);
         for (int j = -cfg->sidebands; j <= cfg->sidebands; j++) {
             if (j == 0)
                 continue;
