@@ -147,6 +147,49 @@ test_the_resolution_sets_the_block_and_short_records_get_averages(void **state)
     tu_rmdir(dir);
 }
 
+static void
+test_denoised_lines_are_claimed_only_where_the_raw_ones_are(void **state)
+{
+    (void)state;
+    /* 1x 1.2 and 2x 2.0 at 375 Hz in white noise of sigma 0.02, 12 s, nothing at 3x-5x.
+     * The thresholded spectrum's floor is mostly zeros, so anything may stand above it;
+     * a denoised line is claimed only where the raw one is (QA: a 4x that does not exist).
+     * noise_sigma: 0.02 within 20 %. */
+    char *dir = tu_tempdir();
+    size_t n = 4096 * 12;
+    double *x = calloc(n, sizeof *x);
+    su_rng rg = {31};
+    for (size_t i = 0; i < n; i++)
+        x[i] = 0.02 * su_normal(&rg);
+    su_add_tone(x, n, 4096, 375.0, 1.2, 0.0);
+    su_add_tone(x, n, 4096, 750.0, 2.0, 0.4);
+    gr_channel_desc ch = {1, "a", "base", "y", GR_UNIT_M_S2, 1.0};
+    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", 4096, NULL, NULL, 30,
+                           750, 1, &ch};
+    gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "a.ini"), "a.wav", &wc);
+    assert_non_null(w);
+    assert_int_equal(gr_rec_writer_write(w, x, n), GR_OK);
+    assert_int_equal(gr_rec_writer_commit(w), GR_OK);
+    gr_recording rec;
+    assert_int_equal(gr_recording_open(tu_path(dir, "a.ini"), &rec), GR_OK);
+    gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(375.0, 12.5);
+    cfg.denoise = true;
+    gr_analysis *an = NULL;
+    assert_int_equal(gr_analysis_run(&rec, &cfg, &an), GR_OK);
+    const gr_analysis_result *res = gr_analysis_get(an);
+    for (size_t k = 0; k < res->den[0].n; k++)
+        assert_true(!res->den[0].h[k].above_floor || res->raw[0].h[k].above_floor);
+    assert_true(res->den[0].h[0].above_floor && res->den[0].h[1].above_floor);
+    assert_false(res->den[0].h[3].above_floor);
+    for (int k = 0; k < 2; k++)
+        assert_true(fabs(res->den[0].h[k].amp_peak / res->raw[0].h[k].amp_peak - 1) < 0.01);
+    if (fabs(res->sigma[0] / 0.02 - 1) > 0.2)
+        fail_msg("noise_sigma %.5f, true 0.02", res->sigma[0]);
+    gr_analysis_free(an);
+    free(x);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -154,6 +197,7 @@ main(void)
         cmocka_unit_test(test_streamed_analysis_equals_the_whole_file_spectrum),
         cmocka_unit_test(test_rms_is_over_the_recording_at_its_own_rate_not_after_resampling),
         cmocka_unit_test(test_the_resolution_sets_the_block_and_short_records_get_averages),
+        cmocka_unit_test(test_denoised_lines_are_claimed_only_where_the_raw_ones_are),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

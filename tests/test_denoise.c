@@ -2,15 +2,18 @@
  *
  * References, none of them this code's output: the clean signal itself (the error of the
  * denoised signal is measured against it), and the noise's true standard deviation, which
- * the median-absolute-deviation estimate must find. For N/2 = 16384 finest coefficients of
- * white noise, the MAD estimate's relative standard deviation is about 1.17 / sqrt(16384)
- * = 0.9 % (the asymptotic efficiency of the MAD, 37 %), so 5 % is over 5 of them.
+ * the noise estimate (the median of a Welch PSD over fs/4..fs/2, denoise.c) must find: the
+ * median of 256 bins of power with nu ~ 120 degrees of freedom each (63 blocks of 1024 in
+ * 32768 samples) has a relative standard deviation of about 1.25 sqrt(2 / nu) / sqrt(256)
+ * = 1 % in power, 0.5 % in sigma, so 5 % is far outside it.
  */
 #include "testutil.h"
 #include "sigutil.h"
 
 #include "gearrig/denoise.h"
 #include "gearrig/error.h"
+#include "gearrig/harmonics.h"
+#include "gearrig/spectrum.h"
 
 #include <math.h>
 
@@ -118,7 +121,7 @@ test_a_clean_signal_comes_through_nearly_untouched_ends_included(void **state)
 }
 
 static void
-test_noise_level_is_the_finest_details_mad_over_0_6745(void **state)
+test_noise_level_of_white_noise_is_its_sigma(void **state)
 {
     (void)state;
     size_t n = 32768;
@@ -218,16 +221,68 @@ test_unknown_wavelets_and_short_signals_are_refused(void **state)
     assert_null(gr_denoiser_create(&bad, collect_sink, NULL));
 }
 
+/* Peak amplitudes of orders 1..5 of 375.3 Hz in x (4096 Hz, 8192-point Hann, 50 %). */
+static void
+lines_of(const double *x, size_t n, gr_harmonics *h)
+{
+    gr_spectrum_cfg sc = {FS, 8192, 0.5};
+    gr_spectrum *s = gr_spectrum_create(&sc);
+    double *a = malloc(4097 * sizeof *a);
+    gr_spectrum_push(s, x, n, 1);
+    gr_spectrum_result(s, GR_SPEC_AMP_PEAK, a, 4097);
+    gr_harmonics_cfg hc = GR_HARMONICS_DEFAULTS(375.3, 12.51);
+    assert_int_equal(gr_harmonics_find(a, 4097, 0.5, &hc, h), GR_OK);
+    gr_spectrum_destroy(s);
+    free(a);
+}
+
+static void
+test_lines_20_db_above_the_noise_keep_their_amplitude_and_sigma_is_found(void **state)
+{
+    (void)state;
+    /* QA's case: 1x 1.2, 2x 2.0, 3x 0.5 at 375.3 Hz, and 4x and 5x at 20 dB above the noise
+     * (RMS A / sqrt 2 = 10 sigma, A = 0.283), in white noise of sigma 0.02. 3x-5x (1126-1877
+     * Hz) lie in the finest level (1024-2048 Hz), whose MAD read sigma 0.109 before. Each
+     * denoised line must read its raw amplitude within 1 % (QA: 2x lost 13.6 %, 3x 58.6 %),
+     * and sigma must be 0.02 within 20 % (here within 5 %, see the head of this file). */
+    size_t n = 32768;
+    const double A[5] = {1.2, 2.0, 0.5, 0.2828, 0.2828}, sigma = 0.02;
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    su_rng r = {4242};
+    for (size_t i = 0; i < n; i++)
+        x[i] = sigma * su_normal(&r);
+    for (int k = 0; k < 5; k++)
+        su_add_tone(x, n, FS, (k + 1) * 375.3, A[k], 0.7 * k);
+    gr_denoise_cfg cfg = GR_DENOISE_DEFAULTS;
+    gr_denoise_info info;
+    assert_int_equal(gr_denoise(&cfg, x, n, y, &info), GR_OK);
+    if (fabs(info.sigma / sigma - 1) > 0.05)
+        fail_msg("sigma %.5f, true %.5f", info.sigma, sigma);
+    gr_harmonics raw, den;
+    lines_of(x, n, &raw);
+    lines_of(y, n, &den);
+    for (int k = 0; k < 5; k++) {
+        double a = raw.h[k].amp_peak, b = den.h[k].amp_peak;
+        print_message("%dx: raw %.5f, denoised %.5f (%+.3f %%), true %.4f\n", k + 1, a, b,
+                      100 * (b / a - 1), A[k]);
+        if (fabs(b / a - 1) > 0.01)
+            fail_msg("%dx: denoised %.5f, raw %.5f", k + 1, b, a);
+    }
+    free(x);
+    free(y);
+}
+
 int
 main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_denoising_raises_the_snr_of_impacts_and_of_a_mesh_line_in_noise),
         cmocka_unit_test(test_a_clean_signal_comes_through_nearly_untouched_ends_included),
-        cmocka_unit_test(test_noise_level_is_the_finest_details_mad_over_0_6745),
+        cmocka_unit_test(test_noise_level_of_white_noise_is_its_sigma),
         cmocka_unit_test(
             test_streaming_denoiser_matches_whole_for_one_segment_and_denoises_long_ones),
         cmocka_unit_test(test_unknown_wavelets_and_short_signals_are_refused),
+        cmocka_unit_test(test_lines_20_db_above_the_noise_keep_their_amplitude_and_sigma_is_found),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,21 +1,24 @@
 /* include/gearrig/denoise.h: wavelet denoising of a recorded channel (GSL's DWT via numeric.h).
  *
  * VisuShrink (Donoho & Johnstone 1994): transform, shrink every detail coefficient with
- * the universal threshold lambda = sigma sqrt(2 ln N), where sigma, the noise level, is
- * the median absolute finest-level detail coefficient / 0.6745 (the median of |z| for a
- * standard normal z), and transform back. N is the number of samples denoised together.
+ * the universal threshold lambda = sigma sqrt(2 ln N), and transform back. N is the number
+ * of samples denoised together. sigma, the noise level, is not the MAD of the finest
+ * details (fs/4..fs/2) as VisuShrink has it: at 4096 Hz that level holds the 3x-5x mesh
+ * lines, which the MAD takes for noise (QA: 0.109 read for a true 0.020, and lines lost
+ * 13.6-58.6 % to the inflated threshold). It is the noise left after the lines are set
+ * aside: the median over fs/4..fs/2 of a Welch PSD of the samples (denoise.c), in which a
+ * line takes 3 or 4 of 256 bins. For white noise this is the sigma of every level (the
+ * transform is orthonormal). Fewer than 2048 samples: the MAD of the finest details.
  * GSL's transform is periodic and needs a power of two, so the signal is mirrored (half-
  * sample symmetric) on both sides to the next power of two at least 1.25 times its length
  * and cropped afterwards: the ends see a continuation of themselves, not the other end.
  *
  * Default: Daubechies with 20 taps (db10, ten vanishing moments, the longest GSL has) and
- * hard thresholding. The MAD of the finest level (fs/4..fs/2, 1024-2048 Hz at 4096 Hz)
- * must see noise, not signal: a filter's transition band lets a mesh line leak into that
- * level and be counted as noise. At 375 Hz the leak is 3.6 % of the line with db4 and
- * negligible with db10 (a clean line then comes through within 0.1 %; with db4 it loses
- * 5 %). Hard thresholds keep the coefficients they keep unchanged, so the lines that
- * survive are not shrunk by lambda as soft thresholding shrinks them. The limits, measured,
- * are in docs/signal.md: lines near fs/4 (the 2x mesh at 750 Hz) leak even through db10.
+ * hard thresholding: hard thresholds keep the coefficients they keep unchanged, so the
+ * lines that survive are not shrunk by lambda as soft thresholding shrinks them. Lines
+ * whose RMS stands 20 dB above the noise keep their amplitude within 1 % (measured: within
+ * 0.12 %, tests/test_denoise.c); lines whose coefficients fall below lambda are removed
+ * with the noise (docs/signal.md).
  *
  * Long recordings are denoised in overlapping segments (gr_denoiser) so that memory does
  * not grow with their length; each segment has its own sigma and its own N.
@@ -38,7 +41,7 @@ typedef struct {
 #define GR_DENOISE_DEFAULTS {GR_WAVELET_DAUBECHIES, 20, GR_THRESHOLD_HARD}
 
 typedef struct {
-    double sigma;              /* noise level from the finest details [signal unit] */
+    double sigma;              /* noise level (see above) [signal unit] */
     double threshold;          /* lambda [signal unit] */
     size_t n_ext;              /* length after mirroring (a power of two) */
     size_t n_zeroed;           /* detail coefficients set to 0 */

@@ -266,7 +266,7 @@ write_json(const result *r)
         gr_json_add_string(d, "wavelet", gr_wavelet_name(r->o->dcfg.family));
         gr_json_add_int(d, "order", r->o->dcfg.order);
         gr_json_add_string(d, "threshold", r->o->dcfg.rule == GR_THRESHOLD_SOFT ? "soft" : "hard");
-        gr_json_add_string(d, "rule", "universal, sigma = MAD(finest details) / 0.6745");
+        gr_json_add_string(d, "rule", "universal, sigma = median PSD over fs/4..fs/2 (Welch)");
         gr_json_add_int(d, "segment_samples", GR_DENOISE_SEGMENT);
     }
     gr_json *chs = gr_json_add_array(root, "channels");

@@ -244,6 +244,28 @@ unlabel(gr_harmonics *h)
     h->dominant = 0;
 }
 
+/* Denoising can remove evidence, never add it: a thresholded spectrum's floor is no longer
+ * noise of known statistics (most of it is zeroed), so a line stood "above" it that the raw
+ * spectrum does not hold (QA: a 4x that does not exist). A denoised line or sideband is
+ * claimed only where the raw one is; dominant follows. */
+static void
+only_what_raw_shows(gr_harmonics *den, const gr_harmonics *raw)
+{
+    for (size_t k = 0; k < den->n && k < raw->n; k++) {
+        den->h[k].above_floor = den->h[k].above_floor && raw->h[k].above_floor;
+        for (size_t j = 0; j < den->h[k].nsb && j < raw->h[k].nsb; j++)
+            den->h[k].sb[j].above_floor = den->h[k].sb[j].above_floor
+                                          && raw->h[k].sb[j].above_floor;
+    }
+    if (den->n >= 2) {
+        const gr_harmonic *h1 = &den->h[0], *h2 = &den->h[1];
+        den->dominant = h1->above_floor && h2->above_floor ? (h2->amp_peak > h1->amp_peak ? 2 : 1)
+                        : h1->above_floor                  ? 1
+                        : h2->above_floor                  ? 2
+                                                           : 0;
+    }
+}
+
 /* The speed the orders are labelled at (analysis.h), as a ratio to the nominal one. */
 static int
 label_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *amp, size_t nb,
@@ -355,6 +377,8 @@ gr_analysis_run(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis
                 rc = gr_harmonics_find(sp, nb, r->df_hz, &hc, h);
             if (rc == GR_OK && !r->speed.labelled)
                 unlabel(h);
+            if (rc == GR_OK && pass)
+                only_what_raw_shows(h, &r->raw[c]);
         }
         r->rms_raw[c] = moments_rms(&a->m_raw[c]);
         r->rms_den[c] = cfg->denoise ? moments_rms(&a->m_den[c]) : NAN;

@@ -8,7 +8,9 @@
 #include "gearrig/denoise.h"
 
 #include "gearrig/alloc.h"
+#include "gearrig/detect.h"
 #include "gearrig/error.h"
+#include "gearrig/spectrum.h"
 
 #include <math.h>
 #include <stdbool.h>
@@ -63,6 +65,59 @@ ext_length(size_t n)
     return p;
 }
 
+/* The block of the spectrum the noise is read from: 1024 points, 256 lines in the finest
+ * level's band (fs/4 to fs/2). */
+#define NOISE_NFFT 1024
+
+/* The noise level sigma, for a white noise of which the finest details (fs/4 to fs/2) have
+ * the standard deviation sigma (the transform being orthonormal).
+ *
+ * Not the MAD of the finest details (VisuShrink's estimate), which takes every line in
+ * fs/4..fs/2 for noise: at 4096 Hz that band holds the 3x-5x mesh lines, and QA read 0.109
+ * for a true 0.020. Instead the median over that band of a Welch PSD of the samples
+ * (Hann, 1024-point blocks, 50 % overlap, normalised rate 1, where white noise of variance
+ * s^2 reads 2 s^2): a line takes 3 or 4 of the band's 256 lines, so a median barely moves,
+ * while each detail coefficient sees it whole. The median of a noise bin's power is its
+ * mean times q(0.5)/nu (chi-square with the estimate's nu degrees of freedom, detect.h), so
+ * sigma^2 = median nu / q(0.5) / 2. Below two blocks of samples: the MAD of the finest
+ * details (coef[0..nf)), as before. */
+static int
+noise_sigma(const double *x, size_t n, const double *fine, size_t nf, double *tmp, double *sigma)
+{
+    if (n >= 2 * NOISE_NFFT) {
+        gr_spectrum_cfg sc = {1.0, NOISE_NFFT, 0.5};
+        gr_spectrum *s = gr_spectrum_create(&sc);
+        if (!s)
+            return GR_ENOMEM; /* the only way it fails for this cfg; the message is set */
+        double psd[NOISE_NFFT / 2 + 1];
+        int rc = gr_spectrum_push(s, x, n, 1);
+        if (rc == GR_OK)
+            rc = gr_spectrum_result(s, GR_SPEC_PSD, psd, NOISE_NFFT / 2 + 1);
+        double nu = gr_welch_dof(NOISE_NFFT, NOISE_NFFT / 2, gr_spectrum_averages(s));
+        gr_spectrum_destroy(s);
+        if (rc != GR_OK)
+            return rc;
+        size_t k0 = NOISE_NFFT / 4, m = NOISE_NFFT / 2 - k0; /* Nyquist left out */
+        for (size_t i = 0; i < m; i++)
+            tmp[i] = psd[k0 + i];
+        double med = select_kth(tmp, m, m / 2);
+        *sigma = sqrt(med * nu / gr_chisq_qinv(0.5, nu) / 2);
+        return GR_OK;
+    }
+    for (size_t i = 0; i < nf; i++)
+        tmp[i] = fabs(fine[i]);
+    double med = select_kth(tmp, nf, nf / 2);
+    if (nf % 2 == 0) { /* the mean of the two middle values: the largest of the lower half */
+        double below = tmp[0];
+        for (size_t i = 1; i < nf / 2; i++)
+            if (tmp[i] > below)
+                below = tmp[i];
+        med = 0.5 * (med + below);
+    }
+    *sigma = med / 0.6745;
+    return GR_OK;
+}
+
 /* The work of one call: w of length n_ext, ext and tmp of n_ext values. */
 static int
 denoise_into(gr_dwt *w, const gr_denoise_cfg *cfg, const double *x, size_t n, double *y,
@@ -77,19 +132,10 @@ denoise_into(gr_dwt *w, const gr_denoise_cfg *cfg, const double *x, size_t n, do
     int rc = gr_dwt_forward(w, ext);
     if (rc != GR_OK)
         return rc;
-    /* sigma = median |finest details| / 0.6745. */
     size_t nf = p / 2;
-    for (size_t i = 0; i < nf; i++)
-        tmp[i] = fabs(ext[nf + i]);
-    double med = select_kth(tmp, nf, nf / 2);
-    if (nf % 2 == 0) { /* the mean of the two middle values: the largest of the lower half */
-        double below = tmp[0];
-        for (size_t i = 1; i < nf / 2; i++)
-            if (tmp[i] > below)
-                below = tmp[i];
-        med = 0.5 * (med + below);
-    }
-    double sigma = med / 0.6745;
+    double sigma = 0;
+    if ((rc = noise_sigma(x, n, ext + nf, nf, tmp, &sigma)) != GR_OK)
+        return rc;
     double lambda = sigma * sqrt(2.0 * log((double)n));
     size_t zeroed = 0;
     for (size_t i = 1; i < p; i++) {
