@@ -5,8 +5,9 @@
  * of a claim per line searched stays at or below a stated false-alarm probability alpha,
  * whatever the number of averages: few averages leave the noise power of a bin spread
  * widely (chi-square with 2 degrees of freedom for one block), many leave it close to its
- * mean, and one fixed T (the old 6 dB) gave 3 % false claims at one average and missed
- * real lines at thirty. The derivation is in detect.c and docs/signal.md.
+ * mean, and one fixed T (the old 6 dB) claimed 69 % of noise-only lines at one average
+ * and 14 % at three (measured the same way as tests/test_detect.c). The derivation is in
+ * detect.c and docs/signal.md.
  */
 #ifndef GEARRIG_DETECT_H
 #define GEARRIG_DETECT_H
