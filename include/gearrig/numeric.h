@@ -34,6 +34,14 @@ double gr_chisq_q(double x, double nu);
 /* P(X <= k) for X binomial with n trials of probability p. */
 double gr_binomial_p(unsigned k, double p, unsigned n);
 
+/* A natural cubic spline through (x[i], y[i]), i < n, x strictly increasing, n >= 3 (GSL's
+ * gsl_spline, cspline). The points are copied. NULL with a message on bad input or no
+ * memory. Evaluation outside [x[0], x[n-1]] gives NaN. */
+typedef struct gr_spline gr_spline;
+gr_spline *gr_spline_create(const double *x, const double *y, size_t n);
+double gr_spline_eval(gr_spline *s, double x);
+void gr_spline_destroy(gr_spline *s); /* NULL is a no-op */
+
 /* Discrete wavelet transform of a signal whose length n is a power of two (>= 2). GSL's
  * transform treats the signal as periodic; callers that need clean ends extend it first.
  * Coefficients are in GSL's packed order: [0] the coarsest scaling coefficient, then the

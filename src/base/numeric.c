@@ -4,6 +4,8 @@
  * gsl_multifit_linear solves the least-squares problem by SVD, so a badly conditioned
  * Fourier design matrix is handled gracefully; its rank is checked, not assumed.
  * gsl_wavelet_transform_forward/inverse work in place on a packed coefficient array.
+ * Cubic splines (gsl_spline) resample signals at shaft angle for time-synchronous averages;
+ * chi-square and binomial distributions (gsl_cdf) set detection thresholds.
  */
 #include "gearrig/numeric.h"
 
@@ -14,6 +16,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit.h>
 #include <gsl/gsl_multimin.h>
+#include <gsl/gsl_spline.h>
 #include <gsl/gsl_wavelet.h>
 
 #include <math.h>
@@ -51,6 +54,56 @@ gr_binomial_p(unsigned k, double p, unsigned n)
     if (!(p >= 0 && p <= 1))
         return NAN;
     return gsl_cdf_binomial_P(k, p, n);
+}
+
+struct gr_spline {
+    gsl_spline *sp;
+    gsl_interp_accel *acc;
+    double lo, hi;
+};
+
+gr_spline *
+gr_spline_create(const double *x, const double *y, size_t n)
+{
+    gr_numeric_init();
+    if (n < 3) {
+        gr_error(GR_EINVAL, "a spline needs at least 3 points: '%zu'", n);
+        return NULL;
+    }
+    gr_spline *s = gr_calloc(1, sizeof *s);
+    if (!s || !(s->sp = gsl_spline_alloc(gsl_interp_cspline, n))
+        || !(s->acc = gsl_interp_accel_alloc())) {
+        gr_spline_destroy(s);
+        gr_error(GR_ENOMEM, "out of memory for a spline of %zu points: '%s'", n, "spline");
+        return NULL;
+    }
+    int st = gsl_spline_init(s->sp, x, y, n);
+    if (st != GSL_SUCCESS) {
+        gr_spline_destroy(s);
+        gr_error(GR_EINVAL, "spline: %s: '%s'", gsl_strerror(st), "spline");
+        return NULL;
+    }
+    s->lo = x[0];
+    s->hi = x[n - 1];
+    return s;
+}
+
+double
+gr_spline_eval(gr_spline *s, double x)
+{
+    if (!(x >= s->lo && x <= s->hi))
+        return NAN;
+    return gsl_spline_eval(s->sp, x, s->acc);
+}
+
+void
+gr_spline_destroy(gr_spline *s)
+{
+    if (!s)
+        return;
+    gsl_interp_accel_free(s->acc);
+    gsl_spline_free(s->sp);
+    free(s);
 }
 
 int
