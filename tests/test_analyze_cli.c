@@ -754,10 +754,35 @@ test_speed_options_are_checked_and_nominal_agrees_on_the_stand_ins(void **state)
     gr_json_free(b);
 }
 
+/* --tsa on a stand-in with a gear config: per channel tsa {pinion, wheel} with every
+ * indicator key; the pinion has 30 teeth, the wheel the config's (Table 1: 36), and a 2 s
+ * record holds 2 s x 12.5 rev/s = 25 pinion revolutions (at most; the first is skipped
+ * for the spline's edge) and 25 x 30 / 36 = 20.8 wheel revolutions. */
+static void
+test_tsa_json_gives_both_shafts_indicators(void **state)
+{
+    (void)state;
+    gr_json *j = run_json("rigdata/gmbp-1.ini", "--tsa");
+    const gr_json *ch = gr_json_at(gr_json_get(j, "channels"), 0);
+    const gr_json *t = gr_json_get(ch, "tsa");
+    const char *keys[] = {"fm0", "fm4", "na4", "m6a", "m8a", "er", "slf"};
+    for (int k = 0; k < 2; k++) {
+        const gr_json *s = gr_json_get(t, k ? "wheel" : "pinion");
+        assert_non_null(s);
+        for (size_t i = 0; i < 7; i++)
+            assert_true(isfinite(num(s, keys[i])));
+        assert_int_equal(num(s, "teeth"), k ? 36 : 30);
+        double revs = num(s, "revolutions");
+        assert_true(revs >= (k ? 18 : 23) && revs <= (k ? 20 : 25));
+    }
+    gr_json_free(j);
+}
+
 int
 main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tsa_json_gives_both_shafts_indicators),
         cmocka_unit_test(test_speed_options_are_checked_and_nominal_agrees_on_the_stand_ins),
         cmocka_unit_test(test_analyze_json_reads_a_float_wav_with_the_papers_settings),
         cmocka_unit_test(test_json_accelerations_are_in_m_s2_with_the_old_keys_in_the_channel_unit),

@@ -14,7 +14,9 @@
 #include "testutil.h"
 #include "sigutil.h"
 
+#include "gearrig/analysis.h"
 #include "gearrig/error.h"
+#include "gearrig/recording.h"
 #include "gearrig/tsa.h"
 
 #include <math.h>
@@ -149,6 +151,56 @@ test_tsa_refuses_bad_shafts_and_short_records(void **state)
     gr_tsa_destroy(t);
 }
 
+static void
+test_the_analysis_reads_the_indicators_of_a_known_pinion_signal(void **state)
+{
+    (void)state;
+    /* 16 s at 4096 Hz of a 30-tooth pinion at 750 rpm (200 revolutions): mesh order 30
+     * (1.0), sidebands 29 and 31 (0.1 each), order 7 (0.5), noise sigma 0.01 (left at
+     * 0.01 / sqrt(200) by the average). d is the order-7 sine: FM4 1.5; ER = (0.5 / sqrt 2)
+     * / sqrt(1.02 / 2) = 0.4951; SLF = 0.2 / sqrt(1.27 / 2) = 0.2510. Within 1 %. No gear
+     * config: no wheel TSA, and a warning says why. */
+    char *dir = tu_tempdir();
+    size_t n = 4096 * 16;
+    double *x = malloc(n * sizeof *x);
+    su_rng r = {5};
+    for (size_t i = 0; i < n; i++) {
+        double th = TWO_PI * 12.5 * (double)i / 4096;
+        x[i] = cos(30 * th) + 0.1 * cos(29 * th + 0.5) + 0.1 * cos(31 * th + 1.0)
+               + 0.5 * sin(7 * th) + 0.01 * su_normal(&r);
+    }
+    gr_channel_desc ch = {1, "a", "base", "y", GR_UNIT_M_S2, 1.0};
+    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", 4096, NULL, NULL, 30,
+                           750, 1, &ch};
+    gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "a.ini"), "a.wav", &wc);
+    assert_non_null(w);
+    assert_int_equal(gr_rec_writer_write(w, x, n), GR_OK);
+    assert_int_equal(gr_rec_writer_commit(w), GR_OK);
+    gr_recording rec;
+    assert_int_equal(gr_recording_open(tu_path(dir, "a.ini"), &rec), GR_OK);
+    gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(375.0, 12.5);
+    cfg.tsa = true;
+    gr_analysis *an = NULL;
+    assert_int_equal(gr_analysis_run(&rec, &cfg, &an), GR_OK);
+    const gr_analysis_result *res = gr_analysis_get(an);
+    const gr_shaft_tsa *t = &res->tsa[0][0];
+    assert_true(t->done);
+    assert_true(t->revolutions >= 198 && t->revolutions <= 200);
+    print_message("FM4 %.4f, ER %.4f, SLF %.4f, FM0 %.4f\n", t->ind.fm4, t->ind.er, t->ind.slf,
+                  t->ind.fm0);
+    assert_true(fabs(t->ind.fm4 / 1.5 - 1) < 0.01);
+    assert_true(fabs(t->ind.er / (sqrt(0.125) / sqrt(0.51)) - 1) < 0.01);
+    assert_true(fabs(t->ind.slf / (0.2 / sqrt(0.635)) - 1) < 0.01);
+    assert_false(res->tsa[0][1].done);
+    bool said = false;
+    for (size_t i = 0; i < res->nwarnings; i++)
+        said = said || strstr(res->warnings[i], "no wheel TSA");
+    assert_true(said);
+    gr_analysis_free(an);
+    free(x);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -157,6 +209,7 @@ main(void)
         cmocka_unit_test(test_a_sine_has_kurtosis_1_5_and_fm0_er_slf_follow_their_formulas),
         cmocka_unit_test(test_tsa_converges_as_one_over_sqrt_revolutions),
         cmocka_unit_test(test_tsa_refuses_bad_shafts_and_short_records),
+        cmocka_unit_test(test_the_analysis_reads_the_indicators_of_a_known_pinion_signal),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -34,6 +34,7 @@
 #include "gearrig/harmonics.h"
 #include "gearrig/recording.h"
 #include "gearrig/spectrum.h"
+#include "gearrig/tsa.h"
 
 #include <stdbool.h>
 #include <stddef.h>
@@ -59,6 +60,16 @@ typedef struct {
     char reason[240];        /* why the estimate was refused, "" when it was not */
 } gr_speed_info;
 
+/* The TSA of one channel for one shaft, at the speed the orders are labelled at (tsa.h). */
+typedef struct {
+    bool done;               /* false: not asked, no speed, or too short (a warning says) */
+    int teeth;               /* of the gear on that shaft */
+    double shaft_hz;         /* the shaft's frequency used [Hz] */
+    size_t points, revolutions;
+    int max_order;           /* orders used, below the recording's Nyquist frequency */
+    gr_tsa_indicators ind;
+} gr_shaft_tsa;
+
 typedef struct {
     double mesh_hz;          /* nominal mesh frequency, > 0 [Hz] */
     double shaft_hz;         /* nominal input shaft frequency, > 0 [Hz] */
@@ -73,11 +84,13 @@ typedef struct {
     double resolution_hz;    /* line spacing asked, > 0 (default 0.5); the block is fs / it */
     gr_orders_from orders_from; /* default GR_ORDERS_FROM_AUTO */
     double speed_search;     /* the estimate's search range, +- fraction (default 0.10) */
+    bool tsa;                /* also time-synchronous averages and condition indicators */
+    int wheel_teeth;         /* z2 for the wheel's TSA; 0: unknown, no wheel TSA */
 } gr_analysis_cfg;
 
 #define GR_ANALYSIS_DEFAULTS(mesh, shaft)                                                      \
     {(mesh), (shaft), 5, 3, 0.01, false, GR_DENOISE_DEFAULTS, false, 0.5, 0, 0.5,              \
-     GR_ORDERS_FROM_AUTO, 0.10}
+     GR_ORDERS_FROM_AUTO, 0.10, false, 0}
 
 typedef struct gr_analysis gr_analysis;
 
@@ -99,6 +112,7 @@ typedef struct {
     double rms_den[GR_REC_MAX_CHANNELS];   /* NaN without denoising */
     double sigma[GR_REC_MAX_CHANNELS];     /* the denoiser's noise level, NaN without */
     long long clipped[GR_REC_MAX_CHANNELS];/* samples at integer full scale */
+    gr_shaft_tsa tsa[GR_REC_MAX_CHANNELS][2]; /* [c][0] pinion, [c][1] wheel */
     char warnings[GR_ANALYSIS_MAX_WARNINGS][320];
     size_t nwarnings;        /* the recording's own warnings first */
 } gr_analysis_result;

@@ -74,5 +74,7 @@ size_t gr_vsensor_warnings(const gr_gearset *gs, const gr_vsensor_run *r,
 /* The pinion's teeth and speed [rpm] of a recording: from its sidecar's gear config and
  * condition, or its pinion_teeth and speed_rpm (0 when it gives neither). */
 int gr_vsensor_recording_speed(const gr_recording *rec, int *teeth, double *rpm);
+/* The wheel's teeth from the sidecar's gear config; 0 when it names none. */
+int gr_vsensor_recording_wheel_teeth(const gr_recording *rec, int *wheel_teeth);
 
 #endif

@@ -37,7 +37,7 @@
 #include <string.h>
 
 typedef struct {
-    bool denoise, json, force_resample, schema;
+    bool denoise, json, force_resample, schema, tsa;
     const char *csv, *wavelet;
     int scaling;   /* gr_spec_scaling: the index of "peak|rms|psd" */
     int threshold; /* gr_threshold_rule: the index of "hard|soft" */
@@ -82,6 +82,9 @@ static const cli_option analyze_opts[] = {
     {.name = "resolution", .kind = CLI_REAL, .offset = offsetof(options, resolution_hz),
      .min = 1e-3, .max = 1e3, .label = "--resolution HZ",
      .help = "line spacing; the block is fs / HZ samples (default 0.5)"},
+    {.name = "tsa", .kind = CLI_FLAG, .offset = offsetof(options, tsa),
+     .help = "time-synchronous averages per shaft and the condition indicators\n"
+             "FM0, FM4, NA4, M6A, M8A, ER, SLF (\"tsa\")"},
     {.name = "resample", .kind = CLI_FLAG, .offset = offsetof(options, force_resample),
      .help = "always convert to 4096 Hz, even when the own rate would do"},
     {.name = "overlap", .kind = CLI_REAL, .offset = offsetof(options, overlap), .min = 0,
@@ -217,6 +220,31 @@ harmonics_json(gr_json *o, const gr_harmonics *h, double rms, gr_accel_unit u)
     gr_json_add_string(o, "dominant", dominant_name(h->dominant));
 }
 
+static void
+tsa_json(gr_json *o, const gr_shaft_tsa *t)
+{
+    static const char *names[2] = {"pinion", "wheel"};
+    for (int k = 0; k < 2; k++) {
+        if (!t[k].done) {
+            gr_json_add_null(o, names[k]);
+            continue;
+        }
+        gr_json *s = gr_json_add_object(o, names[k]);
+        gr_json_add_int(s, "teeth", t[k].teeth);
+        gr_json_add_number(s, "shaft_freq_hz", t[k].shaft_hz);
+        gr_json_add_int(s, "points_per_rev", (long)t[k].points);
+        gr_json_add_int(s, "revolutions", (long)t[k].revolutions);
+        gr_json_add_int(s, "max_order", t[k].max_order);
+        gr_json_add_number(s, "fm0", t[k].ind.fm0);
+        gr_json_add_number(s, "fm4", t[k].ind.fm4);
+        gr_json_add_number(s, "na4", t[k].ind.na4);
+        gr_json_add_number(s, "m6a", t[k].ind.m6a);
+        gr_json_add_number(s, "m8a", t[k].ind.m8a);
+        gr_json_add_number(s, "er", t[k].ind.er);
+        gr_json_add_number(s, "slf", t[k].ind.slf);
+    }
+}
+
 static int
 write_json(const result *r)
 {
@@ -281,6 +309,8 @@ write_json(const result *r)
         gr_json_add_string(o, "amp_unit", gr_accel_unit_name(d->unit));
         gr_json_add_number(o, "mesh_freq_hz", r->mesh_hz);
         gr_json_add_int(o, "clipped_samples", (long)r->a->clipped[c]);
+        if (r->o->tsa)
+            tsa_json(gr_json_add_object(o, "tsa"), r->a->tsa[c]);
         harmonics_json(o, &r->a->raw[c], r->a->rms_raw[c], d->unit);
         if (r->o->denoise) {
             gr_json *dn = gr_json_add_object(o, "denoised");
@@ -343,6 +373,14 @@ write_text(const result *r)
                        h->band_rms > 0 ? "1x and 2x outside the band" : "no energy in the band");
             printf("; dominant %s\n", h->dominant ? dominant_name(h->dominant)
                                                   : "unknown (no line above the noise floor)");
+        }
+        for (int k = 0; r->o->tsa && k < 2; k++) {
+            const gr_shaft_tsa *t = &r->a->tsa[c][k];
+            if (t->done)
+                printf("  TSA %s (%d teeth, %zu revolutions): FM0 %.4g, FM4 %.4g, NA4 %.4g, "
+                       "M6A %.4g, M8A %.4g, ER %.4g, SLF %.4g\n", k ? "wheel" : "pinion",
+                       t->teeth, t->revolutions, t->ind.fm0, t->ind.fm4, t->ind.na4, t->ind.m6a,
+                       t->ind.m8a, t->ind.er, t->ind.slf);
         }
     }
     for (size_t i = 0; i < r->a->nwarnings; i++)
@@ -449,6 +487,9 @@ analyze(const char *sidecar, const options *o)
     cfg.resolution_hz = o->resolution_hz;
     cfg.speed_search = o->speed_search;
     cfg.orders_from = o->orders_from;
+    cfg.tsa = o->tsa;
+    if (o->tsa && (rc = gr_vsensor_recording_wheel_teeth(rec, &cfg.wheel_teeth)) != GR_OK)
+        goto out;
     if ((rc = gr_analysis_run(rec, &cfg, &an)) != GR_OK)
         goto out;
     r.an = an;

@@ -313,6 +313,82 @@ label_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *a
     return GR_OK;
 }
 
+/* Time-synchronous averages of every channel for the pinion and (with z2) the wheel: a
+ * second pass over the recording at its own rate, once the speed is known. */
+static int
+run_tsa(const gr_recording *rec, const gr_analysis_cfg *cfg, double ratio, gr_analysis_result *r)
+{
+    if (!r->speed.labelled) {
+        warn(r, "no time-synchronous average: no speed was read from the recording (%s)",
+             r->speed.reason);
+        return GR_OK;
+    }
+    int z1 = (int)lround(cfg->mesh_hz / cfg->shaft_hz);
+    double f[2] = {cfg->shaft_hz * ratio, cfg->wheel_teeth > 0
+                                              ? cfg->shaft_hz * ratio * z1 / cfg->wheel_teeth
+                                              : 0};
+    int z[2] = {z1, cfg->wheel_teeth};
+    int nsh = cfg->wheel_teeth > 0 ? 2 : 1;
+    if (nsh == 1)
+        warn(r, "no wheel TSA: the wheel's teeth are known only from a gear config");
+    gr_tsa *t[GR_REC_MAX_CHANNELS][2] = {{NULL}};
+    size_t P[2] = {0, 0};
+    int rc = GR_OK;
+    for (int k = 0; k < nsh; k++) {
+        P[k] = 64;
+        while ((double)P[k] < rec->fs_hz / f[k] && P[k] < ((size_t)1 << 20))
+            P[k] *= 2;
+        gr_tsa_cfg tc = {rec->fs_hz, f[k], P[k]};
+        for (size_t c = 0; c < rec->nch && rc == GR_OK; c++)
+            if (!(t[c][k] = gr_tsa_create(&tc)))
+                rc = GR_EINVAL;
+    }
+    gr_rec_reader *rd = rc == GR_OK ? gr_rec_reader_open(rec) : NULL;
+    double *buf = rd ? gr_malloc(READ_FRAMES * rec->nch * sizeof *buf) : NULL;
+    if (rc == GR_OK && !rd)
+        rc = GR_EIO;
+    else if (rc == GR_OK && !buf)
+        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+    while (rc == GR_OK) {
+        size_t got = 0;
+        if ((rc = gr_rec_reader_read(rd, buf, READ_FRAMES, &got)) != GR_OK || got == 0)
+            break;
+        for (size_t c = 0; c < rec->nch && rc == GR_OK; c++)
+            for (int k = 0; k < nsh && rc == GR_OK; k++)
+                rc = gr_tsa_push(t[c][k], buf + c, got, rec->nch);
+    }
+    free(buf);
+    gr_rec_reader_close(rd);
+    for (int k = 0; k < nsh && rc == GR_OK; k++) {
+        double *avg = gr_malloc(P[k] * sizeof *avg);
+        if (!avg) {
+            rc = gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+            break;
+        }
+        /* Orders below the recording's Nyquist frequency and below P / 2. */
+        int max_order = (int)fmin(floor(rec->fs_hz / 2 / f[k]) - 1, (double)P[k] / 2 - 1);
+        for (size_t c = 0; c < rec->nch && rc == GR_OK && max_order >= 2; c++) {
+            gr_shaft_tsa *o = &r->tsa[c][k];
+            o->teeth = z[k];
+            o->shaft_hz = f[k];
+            o->points = P[k];
+            o->max_order = max_order;
+            if (gr_tsa_result(t[c][k], avg, &o->revolutions) != GR_OK) {
+                warn(r, "channel '%s': no %s TSA: the recording holds no whole revolution",
+                     rec->ch[c].name, k ? "wheel" : "pinion");
+                continue;
+            }
+            rc = gr_tsa_indicators_of(avg, P[k], z[k], max_order, &o->ind);
+            o->done = rc == GR_OK;
+        }
+        free(avg);
+    }
+    for (size_t c = 0; c < GR_REC_MAX_CHANNELS; c++)
+        for (int k = 0; k < 2; k++)
+            gr_tsa_destroy(t[c][k]);
+    return rc;
+}
+
 int
 gr_analysis_run(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis **out)
 {
@@ -399,6 +475,8 @@ gr_analysis_run(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis
             warn(r, "channel '%s': %lld samples at integer full scale (clipped?)",
                  rec->ch[c].name, r->clipped[c]);
     }
+    if (rc == GR_OK && cfg->tsa)
+        rc = run_tsa(rec, cfg, ratio, r);
     for (size_t k = 0; rc == GR_OK && k < r->raw[0].n; k++)
         if (!r->raw[0].h[k].found) {
             warn(r, "mesh orders %zu and above lie beyond what %g Hz can show (%g Hz)", k + 1,

@@ -11,6 +11,24 @@
 #include <stdlib.h>
 
 int
+gr_vsensor_recording_wheel_teeth(const gr_recording *rec, int *wheel_teeth)
+{
+    *wheel_teeth = 0;
+    if (!rec->gear[0])
+        return GR_OK; /* pinion_teeth and speed_rpm say nothing of the wheel */
+    gr_gearset *gs = gr_malloc(sizeof *gs);
+    if (!gs)
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", rec->gear);
+    int rc = gr_gearset_load(rec->gear, gs);
+    if (rc == GR_OK)
+        *wheel_teeth = gs->spec.wheel.teeth;
+    else
+        rc = gr_error_prefix(rc, "%s: gear", rec->sidecar);
+    free(gs);
+    return rc;
+}
+
+int
 gr_vsensor_recording_speed(const gr_recording *rec, int *teeth, double *rpm)
 {
     if (!rec->gear[0]) {
