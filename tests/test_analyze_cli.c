@@ -778,10 +778,39 @@ test_tsa_json_gives_both_shafts_indicators(void **state)
     gr_json_free(j);
 }
 
+/* compare names, per recording, the analysis it used: the stand-ins hold 8192 frames at
+ * 4096 Hz, so one 8192-point block (1 average, 2 degrees of freedom), 0.5 Hz lines; the
+ * speed read from each (GMBP 750 rpm, OSG 703 rpm, Table 8) within 0.05 %. */
+static void
+test_compare_names_each_recordings_analysis_parameters(void **state)
+{
+    (void)state;
+    tu_result r = tu_run("compare", "--json", "rigdata/gmbp-1.ini", "rigdata/osg-1.ini", NULL);
+    assert_int_equal(r.status, 0);
+    gr_json *j = gr_json_parse(r.out);
+    assert_non_null(j);
+    const double rpm[2] = {750, 703};
+    for (int k = 0; k < 2; k++) {
+        const gr_json *a = gr_json_get(gr_json_get(j, k ? "second" : "first"), "analysis");
+        assert_non_null(a);
+        assert_int_equal(num(a, "nfft"), 8192);
+        assert_int_equal(num(a, "averages"), 1);
+        assert_true(num(a, "df_hz") == 0.5);
+        assert_true(num(a, "overlap") == 0.5);
+        assert_true(num(a, "noise_dof") == 2);
+        assert_string_equal(gr_json_string(gr_json_get(a, "window")), "hann");
+        assert_string_equal(gr_json_string(gr_json_get(a, "speed_source")), "estimate");
+        assert_true(fabs(num(a, "speed_rpm") / rpm[k] - 1) < 5e-4);
+    }
+    gr_json_free(j);
+    tu_run_free(&r);
+}
+
 int
 main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_compare_names_each_recordings_analysis_parameters),
         cmocka_unit_test(test_tsa_json_gives_both_shafts_indicators),
         cmocka_unit_test(test_speed_options_are_checked_and_nominal_agrees_on_the_stand_ins),
         cmocka_unit_test(test_analyze_json_reads_a_float_wav_with_the_papers_settings),

@@ -127,6 +127,7 @@ side_json(gr_json *o, const side *s)
     gr_json_add_number(o, "mesh_freq_hz", s->mesh_hz);
     gr_json_add_number(o, "fs_hz", gr_analysis_get(s->an)->fs_hz);
     gr_json_add_bool(o, "resampled", gr_analysis_get(s->an)->resampled);
+    gr_analysis_params_json(gr_json_add_object(o, "analysis"), gr_analysis_get(s->an));
 }
 
 /* An acceleration under its `_m_s2` key and, for one release, under its old key in the

@@ -6,6 +6,8 @@
  */
 #include "gearrig/compare.h"
 
+#include "gearrig/json.h"
+
 #include "gearrig/error.h"
 
 #include <math.h>
@@ -121,4 +123,23 @@ gr_compare(const gr_recording *ra, const gr_analysis_result *a, const gr_recordi
         return gr_error(GR_EINVAL, "the recordings share no channel position (location and "
                         "direction): '%s'", rb->sidecar);
     return GR_OK;
+}
+
+void
+gr_analysis_params_json(gr_json *o, const gr_analysis_result *a)
+{
+    gr_json_add_number(o, "fs_hz", a->fs_hz);
+    gr_json_add_bool(o, "resampled", a->resampled);
+    gr_json_add_int(o, "nfft", (long)a->nfft);
+    gr_json_add_number(o, "df_hz", a->df_hz);
+    gr_json_add_int(o, "averages", (long)a->averages);
+    gr_json_add_string(o, "window", "hann");
+    gr_json_add_number(o, "overlap", a->overlap);
+    gr_json_add_number(o, "noise_dof", a->dof);
+    const gr_speed_info *sp = &a->speed;
+    gr_json_add_string(o, "speed_source", sp->source == GR_ORDERS_FROM_ESTIMATE ? "estimate"
+                                          : sp->source == GR_ORDERS_FROM_TACHO  ? "tacho"
+                                                                                : "nominal");
+    gr_json_add_number(o, "speed_rpm", sp->rpm_mean);
+    gr_json_add_bool(o, "orders_labelled", sp->labelled);
 }

@@ -62,6 +62,7 @@ source_json(gr_json *o, const gr_recording *rec, const gr_analysis *an, const ch
     gr_json_add_number(o, "fs_hz", a->fs_hz);
     gr_json_add_number(o, "df_hz", a->df_hz);
     gr_json_add_int(o, "averages", (long)a->averages);
+    gr_analysis_params_json(gr_json_add_object(o, "analysis"), a);
     gr_json *chs = gr_json_add_array(o, "channels");
     for (size_t c = 0; c < rec->nch; c++)
         channel_json(gr_json_add_object(chs, NULL), rec, a, c);
