@@ -15,7 +15,9 @@
 #include "testutil.h"
 #include "sigutil.h"
 
+#include "gearrig/analysis.h"
 #include "gearrig/error.h"
+#include "gearrig/recording.h"
 #include "gearrig/harmonics.h"
 #include "gearrig/order.h"
 #include "gearrig/spectrum.h"
@@ -120,6 +122,124 @@ test_a_flat_tacho_gives_no_speed(void **state)
     assert_null(t);
 }
 
+/* The same run-up through a sidecar: channel 1 the vibration (m/s^2), channel 2 the
+ * tachometer (kind = tacho, unit = V, 1 and 60 pulses a revolution), a 30-tooth pinion
+ * stated at 750 rpm (the run-up's mean speed: 250 revolutions in 20 s). The speed comes from
+ * the tachometer (rpm 600-900, mean 750) and 1x (order 30) and 2x (order 60) are read from
+ * the order spectrum within 1 % of 1.0 and 0.5, where the time spectrum smears them over
+ * 300-450 and 600-900 Hz (its peaks read far less). */
+static void
+check_sidecar_run_up(int ppr)
+{
+    char *dir = tu_tempdir();
+    size_t n = (size_t)(FS * T_S);
+    double *x = malloc(2 * n * sizeof *x);
+    su_rng r = {7};
+    for (size_t i = 0; i < n; i++) {
+        double th = theta((double)i / FS);
+        x[2 * i] = cos(TWO_PI * 30 * th) + 0.5 * cos(TWO_PI * 60 * th) + 0.01 * su_normal(&r);
+        x[2 * i + 1] = 2.5 - 2.5 * cos(TWO_PI * ppr * th);
+    }
+    gr_channel_desc ch[2] = {{1, "a", "base", "y", GR_UNIT_M_S2, 1.0},
+                             {2, "tach", "input-shaft", "z", GR_UNIT_M_S2, 1.0}};
+    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", FS, NULL, NULL, 30,
+                           750, 2, ch};
+    gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "w.ini"), "a.wav", &wc);
+    assert_non_null(w);
+    assert_int_equal(gr_rec_writer_write(w, x, n), GR_OK);
+    assert_int_equal(gr_rec_writer_commit(w), GR_OK);
+    char text[1200];
+    snprintf(text, sizeof text,
+             "[recording]\nfile = a.wav\nprovenance = synthetic\nsource = t\nfs_hz = 4096\n"
+             "pinion_teeth = 30\nspeed_rpm = 750\n"
+             "[channel.1]\nname = a\nlocation = base\ndirection = y\nunit = m/s^2\nscale = 1\n"
+             "[channel.2]\nname = tach\nlocation = input-shaft\ndirection = z\nkind = tacho\n"
+             "unit = V\nscale = 1\npulses_per_rev = %d\n", ppr);
+    tu_write(tu_path(dir, "a.ini"), text);
+    gr_recording rec;
+    assert_int_equal(gr_recording_open(tu_path(dir, "a.ini"), &rec), GR_OK);
+    assert_int_equal(rec.nch, 1);
+    assert_true(rec.has_tacho);
+    gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(375.0, 12.5);
+    gr_analysis *an = NULL;
+    assert_int_equal(gr_analysis_run(&rec, &cfg, &an), GR_OK);
+    const gr_analysis_result *res = gr_analysis_get(an);
+    assert_int_equal(res->speed.source, GR_ORDERS_FROM_TACHO);
+    /* Pulses from 1/4 revolution on (the rising middle of 1 - cos): the mean over the
+     * pulses' span is within 0.2 % of 750, the extremes within 0.5 % of 600 and 900 (the
+     * first and last revolutions' means lie half a revolution inside). */
+    assert_true(fabs(res->speed.rpm_mean / 750 - 1) < 2e-3);
+    assert_true(fabs(res->speed.rpm_min / 600 - 1) < 5e-3);
+    assert_true(fabs(res->speed.rpm_max / 900 - 1) < 5e-3);
+    assert_true(res->order_spectrum);
+    const double want[2] = {1.0, 0.5};
+    for (int k = 0; k < 2; k++) {
+        double a = res->raw[0].h[k].amp_order_peak;
+        print_message("ppr %d (sidecar): %dx order spectrum %.4f, time spectrum peak %.4f\n", ppr,
+                      k + 1, a, res->raw[0].h[k].amp_peak);
+        if (fabs(a / want[k] - 1) > 0.01)
+            fail_msg("%dx: %.5f from the order spectrum, expected %.2f", k + 1, a, want[k]);
+        assert_true(res->raw[0].h[k].amp_peak < 0.5 * want[k]); /* smeared in time */
+    }
+    gr_analysis_free(an);
+    free(x);
+    tu_rmdir(dir);
+}
+
+static void
+test_a_sidecar_tachometer_gives_the_profile_and_the_order_spectrum(void **state)
+{
+    (void)state;
+    check_sidecar_run_up(1);
+    check_sidecar_run_up(60);
+}
+
+static void
+test_tachometer_keys_are_checked(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    double x[2 * 16384] = {0};
+    gr_channel_desc ch[2] = {{1, "a", "base", "y", GR_UNIT_M_S2, 1.0},
+                             {2, "tach", "input-shaft", "z", GR_UNIT_M_S2, 1.0}};
+    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", FS, NULL, NULL, 30,
+                           750, 2, ch};
+    gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "w.ini"), "a.wav", &wc);
+    assert_int_equal(gr_rec_writer_write(w, x, 16384), GR_OK);
+    assert_int_equal(gr_rec_writer_commit(w), GR_OK);
+    const char *head = "[recording]\nfile = a.wav\nprovenance = synthetic\nsource = t\n"
+                       "pinion_teeth = 30\nspeed_rpm = 750\n[channel.1]\nname = a\n"
+                       "location = base\ndirection = y\nunit = m/s^2\nscale = 1\n"
+                       "[channel.2]\nname = tach\nlocation = s\ndirection = z\n";
+    const char *bad[][2] = {
+        {"kind = tacho\nunit = m/s^2\nscale = 1\npulses_per_rev = 1\n", "unit V"},
+        {"unit = V\nscale = 1\n", "unit V"},
+        {"kind = tacho\nunit = V\nscale = 1\n", "pulses_per_rev"},
+        {"unit = m/s^2\nscale = 1\npulses_per_rev = 1\n", "belongs to a tachometer"},
+    };
+    for (size_t i = 0; i < 4; i++) {
+        char text[1000];
+        snprintf(text, sizeof text, "%s%s", head, bad[i][0]);
+        tu_write(tu_path(dir, "a.ini"), text);
+        gr_recording rec;
+        assert_int_equal(gr_recording_open(tu_path(dir, "a.ini"), &rec), GR_EINVAL);
+        tu_assert_contains(gr_errmsg(), bad[i][1]);
+        tu_assert_contains(gr_errmsg(), "a.ini:");
+    }
+    /* A flat tachometer (all zeros): no pulses, an error naming the channel. */
+    char text[1000];
+    snprintf(text, sizeof text, "%skind = tacho\nunit = V\nscale = 1\npulses_per_rev = 1\n",
+             head);
+    tu_write(tu_path(dir, "a.ini"), text);
+    gr_recording rec;
+    assert_int_equal(gr_recording_open(tu_path(dir, "a.ini"), &rec), GR_OK);
+    gr_analysis_cfg cfg = GR_ANALYSIS_DEFAULTS(375.0, 12.5);
+    gr_analysis *an = NULL;
+    assert_int_equal(gr_analysis_run(&rec, &cfg, &an), GR_EINVAL);
+    tu_assert_contains(gr_errmsg(), "tach");
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -127,6 +247,8 @@ main(void)
         cmocka_unit_test(test_run_up_with_one_pulse_a_revolution_reads_its_orders_within_1_percent),
         cmocka_unit_test(test_run_up_with_60_pulses_a_revolution_reads_its_orders_within_1_percent),
         cmocka_unit_test(test_a_flat_tacho_gives_no_speed),
+        cmocka_unit_test(test_a_sidecar_tachometer_gives_the_profile_and_the_order_spectrum),
+        cmocka_unit_test(test_tachometer_keys_are_checked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

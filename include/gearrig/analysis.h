@@ -46,7 +46,7 @@ typedef enum {
     GR_ORDERS_FROM_AUTO = 0, /* a tachometer channel when there is one, else the estimate */
     GR_ORDERS_FROM_ESTIMATE, /* the speed read from the mesh comb (speed.h) */
     GR_ORDERS_FROM_NOMINAL,  /* the sidecar's speed, each order searched within speed_tol */
-    GR_ORDERS_FROM_TACHO     /* a tachometer channel (none is read yet: refused) */
+    GR_ORDERS_FROM_TACHO     /* the sidecar's tachometer channel (kind = tacho) */
 } gr_orders_from;
 
 typedef struct {
@@ -113,6 +113,10 @@ typedef struct {
     double sigma[GR_REC_MAX_CHANNELS];     /* the denoiser's noise level, NaN without */
     long long clipped[GR_REC_MAX_CHANNELS];/* samples at integer full scale */
     gr_shaft_tsa tsa[GR_REC_MAX_CHANNELS][2]; /* [c][0] pinion, [c][1] wheel */
+    bool order_spectrum;     /* harmonics' amp_order_peak read from a tracked order spectrum */
+    double *tacho_times;     /* the tachometer's pulse times [s] (owned), NULL without */
+    size_t tacho_count;
+    size_t order_points_per_rev, order_revs_per_block, order_averages;
     char warnings[GR_ANALYSIS_MAX_WARNINGS][320];
     size_t nwarnings;        /* the recording's own warnings first */
 } gr_analysis_result;

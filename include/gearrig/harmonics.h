@@ -69,6 +69,8 @@ typedef struct {
     double amp_band_rms;   /* RMS of the line's power over band_lo_hz..band_hi_hz, the
                             * noise removed [signal unit] */
     double band_lo_hz, band_hi_hz; /* the band the line's power was summed over [Hz] */
+    double amp_order_peak; /* from the order spectrum when a tachometer gives a speed
+                            * profile (analysis.c), NaN otherwise [signal unit] */
     bool in_band;          /* found, main lobe inside 0..band_hz: counted in the share */
     gr_sideband sb[2 * GR_HARM_MAX_SIDEBANDS];
     size_t nsb;

@@ -54,7 +54,8 @@
 /* Standard gravity (CGPM 1901), for g <-> m/s^2 [m/s^2]. */
 #define GR_STANDARD_GRAVITY_M_S2 9.80665
 
-typedef enum { GR_UNIT_M_S2 = 0, GR_UNIT_G = 1 } gr_accel_unit;
+/* GR_UNIT_V only for a tachometer channel, which is never among the analysed ones. */
+typedef enum { GR_UNIT_M_S2 = 0, GR_UNIT_G = 1, GR_UNIT_V = 2 } gr_accel_unit;
 typedef enum { GR_PROVENANCE_MEASURED = 0, GR_PROVENANCE_SYNTHETIC = 1 } gr_provenance;
 
 typedef struct {
@@ -82,6 +83,11 @@ typedef struct {
     long long frames;                /* frames of the file */
     gr_channel_desc ch[GR_REC_MAX_CHANNELS]; /* the analysed channels, in file order */
     size_t nch;
+    bool has_tacho;                  /* a [channel.N] with kind = tacho (not in ch[]) */
+    gr_channel_desc tacho;           /* its channel, unit V */
+    int tacho_ppr;                   /* its pulses a revolution */
+    int tacho_shaft;                 /* 0 pinion, 1 wheel */
+    double tacho_level_V, tacho_hysteresis_V; /* NaN: from the signal */
     char warnings[GR_REC_MAX_WARNINGS][256];
     size_t nwarnings;
 } gr_recording;

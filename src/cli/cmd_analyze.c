@@ -200,6 +200,7 @@ harmonics_json(gr_json *o, const gr_harmonics *h, double rms, gr_accel_unit u)
         add_accel(e, "amp_peak", u, g->found ? g->amp_peak : NAN);
         add_accel(e, "amp_rms", u, g->found ? g->amp_rms : NAN);
         add_accel(e, "amp_band_rms", u, g->found ? g->amp_band_rms : NAN);
+        add_accel(e, "amp_order_peak", u, g->amp_order_peak);
         gr_json_add_number(e, "band_lo_hz", g->found ? g->band_lo_hz : NAN);
         gr_json_add_number(e, "band_hi_hz", g->found ? g->band_hi_hz : NAN);
         gr_json *sb = gr_json_add_array(e, "sidebands");
@@ -311,6 +312,14 @@ write_json(const result *r)
         gr_json_add_int(o, "clipped_samples", (long)r->a->clipped[c]);
         if (r->o->tsa)
             tsa_json(gr_json_add_object(o, "tsa"), r->a->tsa[c]);
+        if (r->a->order_spectrum) {
+            gr_json *os = gr_json_add_object(o, "order_spectrum");
+            gr_json_add_int(os, "points_per_rev", (long)r->a->order_points_per_rev);
+            gr_json_add_int(os, "revolutions_per_block", (long)r->a->order_revs_per_block);
+            gr_json_add_number(os, "orders_per_line", 1.0 / (double)r->a->order_revs_per_block);
+            gr_json_add_int(os, "averages", (long)r->a->order_averages);
+            gr_json_add_string(os, "shaft", r->rec->tacho_shaft ? "wheel" : "pinion");
+        }
         harmonics_json(o, &r->a->raw[c], r->a->rms_raw[c], d->unit);
         if (r->o->denoise) {
             gr_json *dn = gr_json_add_object(o, "denoised");
@@ -373,6 +382,12 @@ write_text(const result *r)
                        h->band_rms > 0 ? "1x and 2x outside the band" : "no energy in the band");
             printf("; dominant %s\n", h->dominant ? dominant_name(h->dominant)
                                                   : "unknown (no line above the noise floor)");
+            if (!pass && r->a->order_spectrum) {
+                printf("  peak from the order spectrum (tachometer):");
+                for (size_t k = 0; k < h->n; k++)
+                    printf(" %dx %.6g", h->h[k].order, h->h[k].amp_order_peak);
+                printf("\n");
+            }
         }
         for (int k = 0; r->o->tsa && k < 2; k++) {
             const gr_shaft_tsa *t = &r->a->tsa[c][k];

@@ -11,6 +11,7 @@
 #include "gearrig/alloc.h"
 #include "gearrig/detect.h"
 #include "gearrig/error.h"
+#include "gearrig/order.h"
 #include "gearrig/resample.h"
 #include "gearrig/speed.h"
 
@@ -126,6 +127,7 @@ gr_analysis_free(gr_analysis *a)
         gr_denoiser_destroy(a->dn[c]);
     }
     gr_resampler_destroy(a->rs);
+    free(a->r.tacho_times);
     free(a);
 }
 
@@ -266,6 +268,152 @@ only_what_raw_shows(gr_harmonics *den, const gr_harmonics *raw)
     }
 }
 
+/* Channel ch of rec (the tachometer when ch is -1) read whole at its own rate. */
+static int
+read_whole(const gr_recording *rec, long ch, double **out, size_t *n)
+{
+    gr_recording *one = gr_malloc(sizeof *one);
+    if (!one)
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+    *one = *rec;
+    one->ch[0] = ch < 0 ? rec->tacho : rec->ch[ch];
+    one->nch = 1;
+    size_t len = (size_t)rec->frames, got = 0, total = 0;
+    double *x = gr_malloc((len ? len : 1) * sizeof *x);
+    gr_rec_reader *rd = x ? gr_rec_reader_open(one) : NULL;
+    int rc = !x ? gr_error(GR_ENOMEM, "out of memory for %zu samples: '%s'", len, rec->path)
+             : !rd ? GR_EIO : GR_OK;
+    while (rc == GR_OK && total < len
+           && (rc = gr_rec_reader_read(rd, x + total, len - total, &got)) == GR_OK && got)
+        total += got;
+    gr_rec_reader_close(rd);
+    free(one);
+    if (rc != GR_OK) {
+        free(x);
+        return rc;
+    }
+    *out = x;
+    *n = total;
+    return GR_OK;
+}
+
+/* The speed from the tachometer: pulses, the profile per revolution, its mean over the
+ * pulses' span; the pinion's (a wheel's tachometer times z2 / z1). */
+static int
+tacho_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r,
+            double *ratio)
+{
+    gr_speed_info *sp = &r->speed;
+    int z1 = (int)lround(cfg->mesh_hz / cfg->shaft_hz);
+    if (rec->tacho_shaft == 1 && cfg->wheel_teeth <= 0)
+        return gr_error(GR_EINVAL, "%s: the tachometer watches the wheel (shaft = wheel), whose "
+                        "teeth only a gear config gives: '%s'", rec->sidecar, rec->tacho.name);
+    double to_pinion = rec->tacho_shaft == 1 ? (double)cfg->wheel_teeth / z1 : 1.0;
+    double *x = NULL, *t = NULL;
+    size_t n = 0, count = 0;
+    int rc = read_whole(rec, -1, &x, &n);
+    gr_tacho_cfg tc = {rec->tacho_level_V, rec->tacho_hysteresis_V, rec->tacho_ppr};
+    if (rc == GR_OK && (rc = gr_tacho_pulses(x, n, rec->fs_hz, &tc, &t, &count)) != GR_OK)
+        rc = gr_error_prefix(rc, "%s: tachometer channel '%s'", rec->sidecar, rec->tacho.name);
+    free(x);
+    if (rc != GR_OK)
+        return rc;
+    double *tm = gr_malloc(count * sizeof *tm), *rpm = gr_malloc(count * sizeof *rpm);
+    if (!tm || !rpm) {
+        free(tm);
+        free(rpm);
+        free(t);
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+    }
+    size_t m = gr_tacho_profile(t, count, rec->tacho_ppr, tm, rpm);
+    if (m == 0) {
+        free(tm);
+        free(rpm);
+        free(t);
+        return gr_error(GR_EINVAL, "%s: the tachometer's %zu pulses span less than one "
+                        "revolution (%d pulses a revolution): '%s'", rec->sidecar, count,
+                        rec->tacho_ppr, rec->tacho.name);
+    }
+    double lo = rpm[0], hi = rpm[0];
+    for (size_t i = 1; i < m; i++) {
+        lo = fmin(lo, rpm[i]);
+        hi = fmax(hi, rpm[i]);
+    }
+    double revs = (double)(count - 1) / rec->tacho_ppr;
+    sp->source = GR_ORDERS_FROM_TACHO;
+    sp->rpm_mean = 60 * revs / (t[count - 1] - t[0]) * to_pinion;
+    sp->rpm_min = lo * to_pinion;
+    sp->rpm_max = hi * to_pinion;
+    sp->lines = 0;
+    *ratio = sp->rpm_mean / sp->nominal_rpm;
+    r->tacho_times = t;
+    r->tacho_count = count;
+    free(tm);
+    free(rpm);
+    return GR_OK;
+}
+
+/* Every channel tracked at constant pinion angle from the tachometer's pulses, its order
+ * spectrum, and each harmonic's amplitude read from it (amp_order_peak). */
+static int
+order_harmonics(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r)
+{
+    int z1 = (int)lround(cfg->mesh_hz / cfg->shaft_hz);
+    double to_pinion = rec->tacho_shaft == 1 ? (double)cfg->wheel_teeth / z1 : 1.0;
+    /* Pulses of the tachometer's shaft; a wheel's angle a is the pinion's a z2 / z1, so the
+     * pinion's pulses per its revolution are ppr / to_pinion (not whole in general): the
+     * tracking works in the tachometer shaft's angle and the orders are scaled. */
+    size_t P = 64;
+    double top = (cfg->orders * z1 + cfg->sidebands + 2) * to_pinion; /* in tacho orders */
+    while ((double)P < 2 * top && P < ((size_t)1 << 16))
+        P *= 2;
+    int rc = GR_OK;
+    for (size_t c = 0; c < rec->nch && rc == GR_OK; c++) {
+        double *x = NULL, *y = NULL;
+        size_t n = 0, ny = 0;
+        rc = read_whole(rec, (long)c, &x, &n);
+        if (rc == GR_OK)
+            rc = gr_order_track(x, n, rec->fs_hz, r->tacho_times, r->tacho_count, rec->tacho_ppr,
+                                P, &y, &ny);
+        free(x);
+        if (rc != GR_OK)
+            break;
+        size_t revs = ny / P, R = 1;
+        while (2 * R <= revs && 2 * R <= 16)
+            R *= 2;
+        gr_spectrum_cfg sc = {(double)P, P * R, cfg->overlap};
+        gr_spectrum *s = gr_spectrum_create(&sc);
+        size_t nb = P * R / 2 + 1;
+        double *a = gr_malloc(nb * sizeof *a);
+        if (!s || !a)
+            rc = gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+        if (rc == GR_OK)
+            rc = gr_spectrum_push(s, y, ny, 1);
+        if (rc == GR_OK)
+            rc = gr_spectrum_result(s, GR_SPEC_AMP_PEAK, a, nb);
+        gr_harmonics oh;
+        gr_harmonics_cfg hc = GR_HARMONICS_DEFAULTS(z1 * to_pinion, to_pinion);
+        hc.orders = cfg->orders;
+        hc.sidebands = cfg->sidebands;
+        hc.speed_tol = 0;
+        hc.band_hz = (double)P / 2;
+        hc.dof = gr_welch_dof(P * R, P * R - (size_t)llround(cfg->overlap * (double)(P * R)),
+                              gr_spectrum_averages(s));
+        if (rc == GR_OK)
+            rc = gr_harmonics_find(a, nb, 1.0 / (double)R, &hc, &oh);
+        for (size_t k = 0; rc == GR_OK && k < r->raw[c].n && k < oh.n; k++)
+            r->raw[c].h[k].amp_order_peak = oh.h[k].found ? oh.h[k].amp_peak : NAN;
+        r->order_points_per_rev = P;
+        r->order_revs_per_block = R;
+        r->order_averages = s ? gr_spectrum_averages(s) : 0;
+        gr_spectrum_destroy(s);
+        free(a);
+        free(y);
+    }
+    r->order_spectrum = rc == GR_OK;
+    return rc;
+}
+
 /* The speed the orders are labelled at (analysis.h), as a ratio to the nominal one. */
 static int
 label_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *amp, size_t nb,
@@ -276,10 +424,15 @@ label_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *a
     sp->search = cfg->speed_search;
     sp->labelled = true;
     *ratio = 1.0;
-    if (cfg->orders_from == GR_ORDERS_FROM_TACHO)
+    if (cfg->orders_from == GR_ORDERS_FROM_TACHO && !rec->has_tacho)
         return gr_error(GR_EINVAL, "--orders-from tacho needs a tachometer channel (kind = "
-                        "tacho), which this version does not read: '%s'", rec->sidecar);
-    if (cfg->orders_from == GR_ORDERS_FROM_NOMINAL) {
+                        "tacho) in the sidecar: '%s'", rec->sidecar);
+    if (rec->has_tacho && (cfg->orders_from == GR_ORDERS_FROM_TACHO
+                           || cfg->orders_from == GR_ORDERS_FROM_AUTO)) {
+        int rc = tacho_speed(rec, cfg, r, ratio);
+        if (rc != GR_OK)
+            return rc;
+    } else if (cfg->orders_from == GR_ORDERS_FROM_NOMINAL) {
         sp->source = GR_ORDERS_FROM_NOMINAL;
     } else {
         const double *spec[GR_REC_MAX_CHANNELS];
@@ -304,7 +457,8 @@ label_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *a
                  e.reason, sp->nominal_rpm);
         }
     }
-    sp->rpm_mean = sp->rpm_min = sp->rpm_max = sp->nominal_rpm * *ratio;
+    if (sp->source != GR_ORDERS_FROM_TACHO)
+        sp->rpm_mean = sp->rpm_min = sp->rpm_max = sp->nominal_rpm * *ratio;
     sp->deviation_rel = *ratio - 1;
     if (fabs(sp->deviation_rel) > SPEED_WARN_REL)
         warn(r, "the speed read from the mesh lines, %.2f rpm, differs from the sidecar's "
@@ -475,6 +629,11 @@ gr_analysis_run(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis
             warn(r, "channel '%s': %lld samples at integer full scale (clipped?)",
                  rec->ch[c].name, r->clipped[c]);
     }
+    for (size_t c = 0; c < rec->nch; c++)
+        for (size_t k = 0; k < GR_HARM_MAX_ORDERS; k++)
+            r->raw[c].h[k].amp_order_peak = r->den[c].h[k].amp_order_peak = NAN;
+    if (rc == GR_OK && r->speed.source == GR_ORDERS_FROM_TACHO)
+        rc = order_harmonics(rec, cfg, r);
     if (rc == GR_OK && cfg->tsa)
         rc = run_tsa(rec, cfg, ratio, r);
     for (size_t k = 0; rc == GR_OK && k < r->raw[0].n; k++)

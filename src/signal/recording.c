@@ -49,8 +49,18 @@ const gr_key_spec gr_recording_schema[] = {
     {"channel.*", "location", GR_KEY_TEXT, REQ, 0, 0, NULL,
      "where the sensor sits: input-bearing-cover, output-bearing-cover, base, or free text"},
     {"channel.*", "direction", GR_KEY_CHOICE, REQ, 0, 0, "x|y|z", "measuring direction"},
-    {"channel.*", "unit", GR_KEY_CHOICE, REQ, 0, 0, "m/s^2|g",
-     "physical unit of the calibrated signal"},
+    {"channel.*", "unit", GR_KEY_CHOICE, REQ, 0, 0, "m/s^2|g|V",
+     "physical unit of the calibrated signal (V: a tachometer's)"},
+    {"channel.*", "kind", GR_KEY_CHOICE, 0, 0, 0, "accel|tacho",
+     "accel (default): analysed; tacho: a tachometer, read for the speed (unit V)"},
+    {"channel.*", "pulses_per_rev", GR_KEY_INT, 0, 1, 100000, NULL,
+     "tacho: pulses a revolution of its shaft (required for a tacho)"},
+    {"channel.*", "shaft", GR_KEY_CHOICE, 0, 0, 0, "pinion|wheel",
+     "tacho: the shaft it watches (default pinion; wheel needs a gear config)"},
+    {"channel.*", "trigger_level_V", GR_KEY_REAL, 0, -1e6, 1e6, NULL,
+     "tacho: trigger level [V] (default: the middle of the signal's range)"},
+    {"channel.*", "hysteresis_V", GR_KEY_REAL, 0, 0, 1e6, NULL,
+     "tacho: hysteresis below the level [V] (default: a tenth of the range)"},
     {"channel.*", "scale", GR_KEY_REAL, 0, -1e12, 1e12, NULL,
      "unit per file unit (integer PCM: the value at full scale; 1 for files in physical units)"},
     {"channel.*", "sensitivity_mV_per_g", GR_KEY_REAL, OPEN_LO, 0, 1e6, NULL,
@@ -64,13 +74,13 @@ const size_t gr_recording_schema_len = sizeof gr_recording_schema / sizeof gr_re
 const char *
 gr_accel_unit_name(gr_accel_unit u)
 {
-    return u == GR_UNIT_G ? "g" : "m/s^2";
+    return u == GR_UNIT_G ? "g" : u == GR_UNIT_V ? "V" : "m/s^2";
 }
 
 double
 gr_accel_to_m_s2(gr_accel_unit u, double v)
 {
-    return u == GR_UNIT_G ? v * GR_STANDARD_GRAVITY_M_S2 : v;
+    return u == GR_UNIT_G ? v * GR_STANDARD_GRAVITY_M_S2 : u == GR_UNIT_V ? NAN : v;
 }
 
 const char *
@@ -214,6 +224,48 @@ check_channel_name(const gr_config *c, const char *sec, const char *name)
     return GR_OK;
 }
 
+/* A tachometer channel: its scale (V per file unit: scale, or full_scale_V alone for
+ * integer PCM), pulses a revolution, shaft and trigger. One at most. */
+static int
+read_tacho(const gr_config *c, const char *sec, gr_recording *r, gr_channel_desc *d)
+{
+    const char *path = gr_config_path(c);
+    if (r->has_tacho)
+        return gr_error(GR_EINVAL, "%s:%d: a second tachometer channel, [%s]: '%s'", path,
+                        gr_config_line(c, sec, "kind"), sec, d->name);
+    if (gr_config_has(c, sec, "sensitivity_mV_per_g"))
+        return gr_error(GR_EINVAL, "%s:%d: a tachometer has no sensitivity in mV/g, in [%s]: "
+                        "'sensitivity_mV_per_g'", path,
+                        gr_config_line(c, sec, "sensitivity_mV_per_g"), sec);
+    bool has_scale = gr_config_has(c, sec, "scale"), has_fs = gr_config_has(c, sec, "full_scale_V");
+    if (has_scale == has_fs)
+        return gr_error(GR_EINVAL, "%s:%d: a tachometer needs scale or full_scale_V (one), in "
+                        "[%s]: '[%s]'", path, gr_config_line(c, sec, "name"), sec, sec);
+    gr_config_real(c, sec, has_scale ? "scale" : "full_scale_V", &d->scale);
+    if (d->scale == 0)
+        return gr_error(GR_EINVAL, "%s:%d: scale in [%s] must not be 0: 'scale'", path,
+                        gr_config_line(c, sec, "scale"), sec);
+    if (!gr_config_has(c, sec, "pulses_per_rev"))
+        return gr_error(GR_EINVAL, "%s:%d: a tachometer needs pulses_per_rev, in [%s]: '[%s]'",
+                        path, gr_config_line(c, sec, "name"), sec, sec);
+    int ppr = 0;
+    gr_config_int(c, sec, "pulses_per_rev", &ppr);
+    int shaft = 0;
+    if (gr_config_has(c, sec, "shaft"))
+        gr_config_choice(c, sec, "shaft", &shaft);
+    r->tacho_ppr = ppr;
+    r->tacho_shaft = shaft;
+    r->tacho_level_V = NAN;
+    r->tacho_hysteresis_V = NAN;
+    if (gr_config_has(c, sec, "trigger_level_V"))
+        gr_config_real(c, sec, "trigger_level_V", &r->tacho_level_V);
+    if (gr_config_has(c, sec, "hysteresis_V"))
+        gr_config_real(c, sec, "hysteresis_V", &r->tacho_hysteresis_V);
+    r->tacho = *d;
+    r->has_tacho = true;
+    return GR_OK;
+}
+
 /* The channels, checked against the file's channel count. */
 static int
 read_channels(const gr_config *c, gr_recording *r, bool *described)
@@ -258,11 +310,31 @@ read_channels(const gr_config *c, gr_recording *r, bool *described)
         d.index = (int)idx;
         copy_text(c, sec, "name", d.name, sizeof d.name);
         copy_text(c, sec, "location", d.location, sizeof d.location);
-        int dir = 0, unit = 0;
+        int dir = 0, unit = 0, kind = 0;
         gr_config_choice(c, sec, "direction", &dir);
         gr_config_choice(c, sec, "unit", &unit);
+        if (gr_config_has(c, sec, "kind"))
+            gr_config_choice(c, sec, "kind", &kind);
         d.direction[0] = (char)('x' + dir);
-        d.unit = unit == 1 ? GR_UNIT_G : GR_UNIT_M_S2;
+        d.unit = unit == 1 ? GR_UNIT_G : unit == 2 ? GR_UNIT_V : GR_UNIT_M_S2;
+        if ((kind == 1) != (d.unit == GR_UNIT_V))
+            return gr_error(GR_EINVAL, "%s:%d: a tachometer channel has unit V and only it does, "
+                            "in [%s]: '%s'", path, gr_config_line(c, sec, "unit"), sec,
+                            gr_accel_unit_name(d.unit));
+        static const char *tacho_keys[] = {"pulses_per_rev", "shaft", "trigger_level_V",
+                                           "hysteresis_V"};
+        for (size_t k = 0; kind == 0 && k < 4; k++)
+            if (gr_config_has(c, sec, tacho_keys[k]))
+                return gr_error(GR_EINVAL, "%s:%d: %s belongs to a tachometer channel (kind = "
+                                "tacho), in [%s]: '%s'", path,
+                                gr_config_line(c, sec, tacho_keys[k]), tacho_keys[k], sec,
+                                tacho_keys[k]);
+        if (kind == 1) {
+            rc = read_tacho(c, sec, r, &d);
+            if (rc != GR_OK)
+                return rc;
+            continue;
+        }
         rc = channel_scale(c, sec, d.unit, &d.scale);
         if (rc != GR_OK)
             return rc;
