@@ -9,8 +9,11 @@
 #include "gearrig/analysis.h"
 
 #include "gearrig/alloc.h"
+#include "gearrig/detect.h"
 #include "gearrig/error.h"
+#include "gearrig/order.h"
 #include "gearrig/resample.h"
+#include "gearrig/speed.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -19,6 +22,9 @@
 #include <string.h>
 
 #define DF_HZ (GR_SPECTRUM_FS_HZ / GR_SPECTRUM_NFFT) /* 0.5 Hz, the paper's line spacing */
+#define BAND_HZ 1600.0 /* the band shown by default: the paper's 3200 lines of 0.5 Hz */
+/* A warning names both speeds when the estimate is further than this from the sidecar's. */
+#define SPEED_WARN_REL 0.005
 #define READ_FRAMES 4096
 /* Spectrum points held at once over all channels (raw and denoised), about 36 bytes each
  * (block, window, FFT input, half-spectrum output and sums): 2^26, ~2.4 GB, the most one
@@ -103,7 +109,6 @@ feed(void *user, const double *x, size_t n)
         int rc = gr_spectrum_push(a->raw[c], x + c, n, nch);
         if (rc != GR_OK)
             return rc;
-        moments_add(&a->m_raw[c], x + c, n, nch);
         if (a->dn[c] && (rc = gr_denoiser_push(a->dn[c], x + c, n, nch)) != GR_OK)
             return rc;
     }
@@ -122,6 +127,7 @@ gr_analysis_free(gr_analysis *a)
         gr_denoiser_destroy(a->dn[c]);
     }
     gr_resampler_destroy(a->rs);
+    free(a->r.tacho_times);
     free(a);
 }
 
@@ -145,7 +151,11 @@ gr_analysis_spectrum(const gr_analysis *a, size_t ch, bool denoised, gr_spec_sca
 static int
 plan(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r)
 {
-    double n_own = rec->fs_hz / DF_HZ;
+    double res = cfg->resolution_hz;
+    if (!(res > 0) || !isfinite(res))
+        return gr_error(GR_EINVAL, "analysis: the resolution must be a positive number of Hz: "
+                        "'%g'", res);
+    double n_own = rec->fs_hz / res;
     bool own = !cfg->force_resample && fabs(n_own - nearbyint(n_own)) < 1e-9 * n_own
                && n_own >= 16;
     /* libsamplerate converts by at most 256: below 4096 / 256 = 16 Hz (the SpectraQuest
@@ -155,23 +165,31 @@ plan(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r)
     if (!own && rec->fs_hz < fs_min_hz)
         return gr_error(GR_EINVAL, "sample rate too low to analyse: %g Hz, need >= %g Hz "
                         "(or >= %g Hz with whole %g Hz lines): '%s'", rec->fs_hz, fs_min_hz,
-                        16 * DF_HZ, DF_HZ, rec->sidecar);
+                        16 * res, res, rec->sidecar);
+    double n_rs = nearbyint(GR_SPECTRUM_FS_HZ / res);
+    if (!own && !(n_rs >= 16 && n_rs <= (double)MAX_POINTS_HELD))
+        return gr_error(GR_EINVAL, "analysis: a resolution of %g Hz at %g Hz needs a block of "
+                        "%.4g points, not 16 to %zu: '%s'", res, GR_SPECTRUM_FS_HZ, n_rs,
+                        MAX_POINTS_HELD, rec->sidecar);
     r->resampled = !own;
     r->fs_hz = own ? rec->fs_hz : GR_SPECTRUM_FS_HZ;
-    r->nfft = own ? (size_t)nearbyint(n_own) : GR_SPECTRUM_NFFT;
+    r->nfft = own ? (size_t)nearbyint(n_own) : (size_t)n_rs;
     r->df_hz = r->fs_hz / (double)r->nfft;
-    if (cfg->lines < 1)
-        return gr_error(GR_EINVAL, "analysis: at least one line must be shown: '%zu'", cfg->lines);
-    r->lines = cfg->lines;
+    if (fabs(r->df_hz - res) > 1e-9 * res)
+        warn(r, "lines of %.9g Hz, the nearest to the %g Hz asked that %g Hz gives", r->df_hz,
+             res, r->fs_hz);
+    /* By default the band the paper shows, 0-1600 Hz, whatever the resolution. */
+    size_t want = cfg->lines ? cfg->lines : (size_t)fmax(1, floor(BAND_HZ / r->df_hz + 1e-9));
+    r->lines = want;
     r->overlap = cfg->overlap;
     if (r->lines > r->nfft / 2) {
         r->lines = r->nfft / 2;
         warn(r, "the analysis rate %g Hz shows only %zu lines (0-%g Hz), not %zu", r->fs_hz,
-             r->lines, (double)r->lines * r->df_hz, cfg->lines);
+             r->lines, (double)r->lines * r->df_hz, want);
     }
     if (r->resampled)
         warn(r, "resampled from %g Hz to %g Hz (libsamplerate, best sinc)%s", rec->fs_hz,
-             r->fs_hz, cfg->force_resample ? " as asked" : ": fs / 0.5 Hz is not whole");
+             r->fs_hz, cfg->force_resample ? " as asked" : ": fs / resolution is not whole");
     size_t spectra = rec->nch * (cfg->denoise ? 2 : 1);
     if ((double)r->nfft * (double)spectra > (double)MAX_POINTS_HELD)
         return gr_error(GR_EINVAL, "analysis: %zu spectra of %zu points (%zu channels at %g Hz) "
@@ -199,6 +217,10 @@ read_all(gr_analysis *a, const gr_recording *rec, gr_rec_reader *rd)
         size_t got = 0;
         if ((rc = gr_rec_reader_read(rd, buf, READ_FRAMES, &got)) != GR_OK || got == 0)
             break;
+        /* RMS over the recording at its own rate: a resampler's filter would remove what
+         * lies above the new Nyquist frequency (QA: 1.645 resampled, 2.317 at its rate). */
+        for (size_t c = 0; c < rec->nch; c++)
+            moments_add(&a->m_raw[c], buf + c, got, rec->nch);
         rc = a->rs ? gr_resampler_push(a->rs, buf, got) : feed(a, buf, got);
         if (rc != GR_OK)
             break;
@@ -209,6 +231,315 @@ read_all(gr_analysis *a, const gr_recording *rec, gr_rec_reader *rd)
     for (size_t c = 0; c < rec->nch && rc == GR_OK; c++)
         if (a->dn[c])
             rc = gr_denoiser_finish(a->dn[c]);
+    return rc;
+}
+
+/* No line is claimed as an order: the values stay (upper bounds at the nominal speed). */
+static void
+unlabel(gr_harmonics *h)
+{
+    for (size_t k = 0; k < h->n; k++) {
+        h->h[k].above_floor = false;
+        for (size_t j = 0; j < h->h[k].nsb; j++)
+            h->h[k].sb[j].above_floor = false;
+    }
+    h->dominant = 0;
+}
+
+/* Denoising can remove evidence, never add it: a thresholded spectrum's floor is no longer
+ * noise of known statistics (most of it is zeroed), so a line stood "above" it that the raw
+ * spectrum does not hold (QA: a 4x that does not exist). A denoised line or sideband is
+ * claimed only where the raw one is; dominant follows. */
+static void
+only_what_raw_shows(gr_harmonics *den, const gr_harmonics *raw)
+{
+    for (size_t k = 0; k < den->n && k < raw->n; k++) {
+        den->h[k].above_floor = den->h[k].above_floor && raw->h[k].above_floor;
+        for (size_t j = 0; j < den->h[k].nsb && j < raw->h[k].nsb; j++)
+            den->h[k].sb[j].above_floor = den->h[k].sb[j].above_floor
+                                          && raw->h[k].sb[j].above_floor;
+    }
+    if (den->n >= 2) {
+        const gr_harmonic *h1 = &den->h[0], *h2 = &den->h[1];
+        den->dominant = h1->above_floor && h2->above_floor ? (h2->amp_peak > h1->amp_peak ? 2 : 1)
+                        : h1->above_floor                  ? 1
+                        : h2->above_floor                  ? 2
+                                                           : 0;
+    }
+}
+
+/* Channel ch of rec (the tachometer when ch is -1) read whole at its own rate. */
+static int
+read_whole(const gr_recording *rec, long ch, double **out, size_t *n)
+{
+    gr_recording *one = gr_malloc(sizeof *one);
+    if (!one)
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+    *one = *rec;
+    one->ch[0] = ch < 0 ? rec->tacho : rec->ch[ch];
+    one->nch = 1;
+    size_t len = (size_t)rec->frames, got = 0, total = 0;
+    double *x = gr_malloc((len ? len : 1) * sizeof *x);
+    gr_rec_reader *rd = x ? gr_rec_reader_open(one) : NULL;
+    int rc = !x ? gr_error(GR_ENOMEM, "out of memory for %zu samples: '%s'", len, rec->path)
+             : !rd ? GR_EIO : GR_OK;
+    while (rc == GR_OK && total < len
+           && (rc = gr_rec_reader_read(rd, x + total, len - total, &got)) == GR_OK && got)
+        total += got;
+    gr_rec_reader_close(rd);
+    free(one);
+    if (rc != GR_OK) {
+        free(x);
+        return rc;
+    }
+    *out = x;
+    *n = total;
+    return GR_OK;
+}
+
+/* The speed from the tachometer: pulses, the profile per revolution, its mean over the
+ * pulses' span; the pinion's (a wheel's tachometer times z2 / z1). */
+static int
+tacho_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r,
+            double *ratio)
+{
+    gr_speed_info *sp = &r->speed;
+    int z1 = (int)lround(cfg->mesh_hz / cfg->shaft_hz);
+    if (rec->tacho_shaft == 1 && cfg->wheel_teeth <= 0)
+        return gr_error(GR_EINVAL, "%s: the tachometer watches the wheel (shaft = wheel), whose "
+                        "teeth only a gear config gives: '%s'", rec->sidecar, rec->tacho.name);
+    double to_pinion = rec->tacho_shaft == 1 ? (double)cfg->wheel_teeth / z1 : 1.0;
+    double *x = NULL, *t = NULL;
+    size_t n = 0, count = 0;
+    int rc = read_whole(rec, -1, &x, &n);
+    gr_tacho_cfg tc = {rec->tacho_level_V, rec->tacho_hysteresis_V, rec->tacho_ppr};
+    if (rc == GR_OK && (rc = gr_tacho_pulses(x, n, rec->fs_hz, &tc, &t, &count)) != GR_OK)
+        rc = gr_error_prefix(rc, "%s: tachometer channel '%s'", rec->sidecar, rec->tacho.name);
+    free(x);
+    if (rc != GR_OK)
+        return rc;
+    double *tm = gr_malloc(count * sizeof *tm), *rpm = gr_malloc(count * sizeof *rpm);
+    if (!tm || !rpm) {
+        free(tm);
+        free(rpm);
+        free(t);
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+    }
+    size_t m = gr_tacho_profile(t, count, rec->tacho_ppr, tm, rpm);
+    if (m == 0) {
+        free(tm);
+        free(rpm);
+        free(t);
+        return gr_error(GR_EINVAL, "%s: the tachometer's %zu pulses span less than one "
+                        "revolution (%d pulses a revolution): '%s'", rec->sidecar, count,
+                        rec->tacho_ppr, rec->tacho.name);
+    }
+    double lo = rpm[0], hi = rpm[0];
+    for (size_t i = 1; i < m; i++) {
+        lo = fmin(lo, rpm[i]);
+        hi = fmax(hi, rpm[i]);
+    }
+    double revs = (double)(count - 1) / rec->tacho_ppr;
+    sp->source = GR_ORDERS_FROM_TACHO;
+    sp->rpm_mean = 60 * revs / (t[count - 1] - t[0]) * to_pinion;
+    sp->rpm_min = lo * to_pinion;
+    sp->rpm_max = hi * to_pinion;
+    sp->lines = 0;
+    *ratio = sp->rpm_mean / sp->nominal_rpm;
+    r->tacho_times = t;
+    r->tacho_count = count;
+    free(tm);
+    free(rpm);
+    return GR_OK;
+}
+
+/* Every channel tracked at constant pinion angle from the tachometer's pulses, its order
+ * spectrum, and each harmonic's amplitude read from it (amp_order_peak). */
+static int
+order_harmonics(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r)
+{
+    int z1 = (int)lround(cfg->mesh_hz / cfg->shaft_hz);
+    double to_pinion = rec->tacho_shaft == 1 ? (double)cfg->wheel_teeth / z1 : 1.0;
+    /* Pulses of the tachometer's shaft; a wheel's angle a is the pinion's a z2 / z1, so the
+     * pinion's pulses per its revolution are ppr / to_pinion (not whole in general): the
+     * tracking works in the tachometer shaft's angle and the orders are scaled. */
+    size_t P = 64;
+    double top = (cfg->orders * z1 + cfg->sidebands + 2) * to_pinion; /* in tacho orders */
+    while ((double)P < 2 * top && P < ((size_t)1 << 16))
+        P *= 2;
+    int rc = GR_OK;
+    for (size_t c = 0; c < rec->nch && rc == GR_OK; c++) {
+        double *x = NULL, *y = NULL;
+        size_t n = 0, ny = 0;
+        rc = read_whole(rec, (long)c, &x, &n);
+        if (rc == GR_OK)
+            rc = gr_order_track(x, n, rec->fs_hz, r->tacho_times, r->tacho_count, rec->tacho_ppr,
+                                P, &y, &ny);
+        free(x);
+        if (rc != GR_OK)
+            break;
+        size_t revs = ny / P, R = 1;
+        while (2 * R <= revs && 2 * R <= 16)
+            R *= 2;
+        gr_spectrum_cfg sc = {(double)P, P * R, cfg->overlap};
+        gr_spectrum *s = gr_spectrum_create(&sc);
+        size_t nb = P * R / 2 + 1;
+        double *a = gr_malloc(nb * sizeof *a);
+        if (!s || !a)
+            rc = gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+        if (rc == GR_OK)
+            rc = gr_spectrum_push(s, y, ny, 1);
+        if (rc == GR_OK)
+            rc = gr_spectrum_result(s, GR_SPEC_AMP_PEAK, a, nb);
+        gr_harmonics oh;
+        gr_harmonics_cfg hc = GR_HARMONICS_DEFAULTS(z1 * to_pinion, to_pinion);
+        hc.orders = cfg->orders;
+        hc.sidebands = cfg->sidebands;
+        hc.speed_tol = 0;
+        hc.band_hz = (double)P / 2;
+        hc.dof = gr_welch_dof(P * R, P * R - (size_t)llround(cfg->overlap * (double)(P * R)),
+                              gr_spectrum_averages(s));
+        if (rc == GR_OK)
+            rc = gr_harmonics_find(a, nb, 1.0 / (double)R, &hc, &oh);
+        for (size_t k = 0; rc == GR_OK && k < r->raw[c].n && k < oh.n; k++)
+            r->raw[c].h[k].amp_order_peak = oh.h[k].found ? oh.h[k].amp_peak : NAN;
+        r->order_points_per_rev = P;
+        r->order_revs_per_block = R;
+        r->order_averages = s ? gr_spectrum_averages(s) : 0;
+        gr_spectrum_destroy(s);
+        free(a);
+        free(y);
+    }
+    r->order_spectrum = rc == GR_OK;
+    return rc;
+}
+
+/* The speed the orders are labelled at (analysis.h), as a ratio to the nominal one. */
+static int
+label_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *amp, size_t nb,
+            gr_analysis_result *r, double *ratio)
+{
+    gr_speed_info *sp = &r->speed;
+    sp->nominal_rpm = 60 * cfg->shaft_hz;
+    sp->search = cfg->speed_search;
+    sp->labelled = true;
+    *ratio = 1.0;
+    if (cfg->orders_from == GR_ORDERS_FROM_TACHO && !rec->has_tacho)
+        return gr_error(GR_EINVAL, "--orders-from tacho needs a tachometer channel (kind = "
+                        "tacho) in the sidecar: '%s'", rec->sidecar);
+    if (rec->has_tacho && (cfg->orders_from == GR_ORDERS_FROM_TACHO
+                           || cfg->orders_from == GR_ORDERS_FROM_AUTO)) {
+        int rc = tacho_speed(rec, cfg, r, ratio);
+        if (rc != GR_OK)
+            return rc;
+    } else if (cfg->orders_from == GR_ORDERS_FROM_NOMINAL) {
+        sp->source = GR_ORDERS_FROM_NOMINAL;
+    } else {
+        const double *spec[GR_REC_MAX_CHANNELS];
+        for (size_t c = 0; c < rec->nch; c++)
+            spec[c] = amp + c * nb;
+        gr_speed_cfg sc = {cfg->mesh_hz, cfg->shaft_hz, cfg->orders, cfg->speed_search,
+                           r->dof > 0 ? r->dof : 2, GR_DETECT_ALPHA};
+        gr_speed_est e;
+        int rc = gr_speed_estimate(spec, rec->nch, nb, r->df_hz, &sc, &e);
+        if (rc != GR_OK)
+            return rc;
+        sp->source = GR_ORDERS_FROM_ESTIMATE;
+        sp->lines = e.lines;
+        if (e.ok) {
+            *ratio = e.ratio;
+        } else {
+            sp->source = GR_ORDERS_FROM_NOMINAL;
+            sp->labelled = false;
+            snprintf(sp->reason, sizeof sp->reason, "%s", e.reason);
+            warn(r, "no speed could be read from the mesh lines (%s): the orders are not "
+                 "labelled; --orders-from nominal labels them at the sidecar's %g rpm",
+                 e.reason, sp->nominal_rpm);
+        }
+    }
+    if (sp->source != GR_ORDERS_FROM_TACHO)
+        sp->rpm_mean = sp->rpm_min = sp->rpm_max = sp->nominal_rpm * *ratio;
+    sp->deviation_rel = *ratio - 1;
+    if (fabs(sp->deviation_rel) > SPEED_WARN_REL)
+        warn(r, "the speed read from the mesh lines, %.2f rpm, differs from the sidecar's "
+             "%g rpm by %+.2f %%: the orders are labelled at %.2f rpm", sp->rpm_mean,
+             sp->nominal_rpm, 100 * sp->deviation_rel, sp->rpm_mean);
+    return GR_OK;
+}
+
+/* Time-synchronous averages of every channel for the pinion and (with z2) the wheel: a
+ * second pass over the recording at its own rate, once the speed is known. */
+static int
+run_tsa(const gr_recording *rec, const gr_analysis_cfg *cfg, double ratio, gr_analysis_result *r)
+{
+    if (!r->speed.labelled) {
+        warn(r, "no time-synchronous average: no speed was read from the recording (%s)",
+             r->speed.reason);
+        return GR_OK;
+    }
+    int z1 = (int)lround(cfg->mesh_hz / cfg->shaft_hz);
+    double f[2] = {cfg->shaft_hz * ratio, cfg->wheel_teeth > 0
+                                              ? cfg->shaft_hz * ratio * z1 / cfg->wheel_teeth
+                                              : 0};
+    int z[2] = {z1, cfg->wheel_teeth};
+    int nsh = cfg->wheel_teeth > 0 ? 2 : 1;
+    if (nsh == 1)
+        warn(r, "no wheel TSA: the wheel's teeth are known only from a gear config");
+    gr_tsa *t[GR_REC_MAX_CHANNELS][2] = {{NULL}};
+    size_t P[2] = {0, 0};
+    int rc = GR_OK;
+    for (int k = 0; k < nsh; k++) {
+        P[k] = 64;
+        while ((double)P[k] < rec->fs_hz / f[k] && P[k] < ((size_t)1 << 20))
+            P[k] *= 2;
+        gr_tsa_cfg tc = {rec->fs_hz, f[k], P[k]};
+        for (size_t c = 0; c < rec->nch && rc == GR_OK; c++)
+            if (!(t[c][k] = gr_tsa_create(&tc)))
+                rc = GR_EINVAL;
+    }
+    gr_rec_reader *rd = rc == GR_OK ? gr_rec_reader_open(rec) : NULL;
+    double *buf = rd ? gr_malloc(READ_FRAMES * rec->nch * sizeof *buf) : NULL;
+    if (rc == GR_OK && !rd)
+        rc = GR_EIO;
+    else if (rc == GR_OK && !buf)
+        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+    while (rc == GR_OK) {
+        size_t got = 0;
+        if ((rc = gr_rec_reader_read(rd, buf, READ_FRAMES, &got)) != GR_OK || got == 0)
+            break;
+        for (size_t c = 0; c < rec->nch && rc == GR_OK; c++)
+            for (int k = 0; k < nsh && rc == GR_OK; k++)
+                rc = gr_tsa_push(t[c][k], buf + c, got, rec->nch);
+    }
+    free(buf);
+    gr_rec_reader_close(rd);
+    for (int k = 0; k < nsh && rc == GR_OK; k++) {
+        double *avg = gr_malloc(P[k] * sizeof *avg);
+        if (!avg) {
+            rc = gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+            break;
+        }
+        /* Orders below the recording's Nyquist frequency and below P / 2. */
+        int max_order = (int)fmin(floor(rec->fs_hz / 2 / f[k]) - 1, (double)P[k] / 2 - 1);
+        for (size_t c = 0; c < rec->nch && rc == GR_OK && max_order >= 2; c++) {
+            gr_shaft_tsa *o = &r->tsa[c][k];
+            o->teeth = z[k];
+            o->shaft_hz = f[k];
+            o->points = P[k];
+            o->max_order = max_order;
+            if (gr_tsa_result(t[c][k], avg, &o->revolutions) != GR_OK) {
+                warn(r, "channel '%s': no %s TSA: the recording holds no whole revolution",
+                     rec->ch[c].name, k ? "wheel" : "pinion");
+                continue;
+            }
+            rc = gr_tsa_indicators_of(avg, P[k], z[k], max_order, &o->ind);
+            o->done = rc == GR_OK;
+        }
+        free(avg);
+    }
+    for (size_t c = 0; c < GR_REC_MAX_CHANNELS; c++)
+        for (int k = 0; k < 2; k++)
+            gr_tsa_destroy(t[c][k]);
     return rc;
 }
 
@@ -245,20 +576,39 @@ gr_analysis_run(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis
     if (rc == GR_OK)
         rc = read_all(a, rec, rd);
     size_t nb = r->nfft / 2 + 1;
-    if (rc == GR_OK && !(amp = gr_malloc(nb * sizeof *amp)))
+    if (rc == GR_OK && !(amp = gr_malloc(nb * rec->nch * sizeof *amp)))
         rc = gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
-    gr_harmonics_cfg hc = GR_HARMONICS_DEFAULTS(cfg->mesh_hz, cfg->shaft_hz);
+    if (rc == GR_OK) {
+        r->averages = gr_spectrum_averages(a->raw[0]);
+        size_t keep = (size_t)llround(cfg->overlap * (double)r->nfft);
+        r->dof = gr_welch_dof(r->nfft, r->nfft > keep ? r->nfft - keep : 1, r->averages);
+    }
+    for (size_t c = 0; c < rec->nch && rc == GR_OK; c++)
+        rc = gr_spectrum_result(a->raw[c], GR_SPEC_AMP_PEAK, amp + c * nb, nb);
+    double ratio = 1.0;
+    if (rc == GR_OK)
+        rc = label_speed(rec, cfg, amp, nb, r, &ratio);
+    gr_harmonics_cfg hc = GR_HARMONICS_DEFAULTS(cfg->mesh_hz * ratio, cfg->shaft_hz * ratio);
     hc.orders = cfg->orders;
     hc.sidebands = cfg->sidebands;
-    hc.speed_tol = cfg->speed_tol;
+    /* At an estimated speed each order is looked for within (2 + k) bins of k times it;
+     * at the nominal one within the speed tolerance, as before. */
+    hc.speed_tol = r->speed.source == GR_ORDERS_FROM_NOMINAL ? cfg->speed_tol : 0;
     hc.band_hz = (double)r->lines * r->df_hz;
-    if (rc == GR_OK)
-        r->averages = gr_spectrum_averages(a->raw[0]);
+    hc.dof = r->dof > 0 ? r->dof : 2;
+    hc.alpha = GR_DETECT_ALPHA;
     for (size_t c = 0; c < rec->nch && rc == GR_OK; c++) {
         for (int pass = 0; pass < (cfg->denoise ? 2 : 1) && rc == GR_OK; pass++) {
-            rc = gr_spectrum_result(pass ? a->den[c] : a->raw[c], GR_SPEC_AMP_PEAK, amp, nb);
+            double *sp = amp + c * nb;
+            if (pass) /* the raw spectrum is not needed again once its harmonics are read */
+                rc = gr_spectrum_result(a->den[c], GR_SPEC_AMP_PEAK, sp, nb);
+            gr_harmonics *h = pass ? &r->den[c] : &r->raw[c];
             if (rc == GR_OK)
-                rc = gr_harmonics_find(amp, nb, r->df_hz, &hc, pass ? &r->den[c] : &r->raw[c]);
+                rc = gr_harmonics_find(sp, nb, r->df_hz, &hc, h);
+            if (rc == GR_OK && !r->speed.labelled)
+                unlabel(h);
+            if (rc == GR_OK && pass)
+                only_what_raw_shows(h, &r->raw[c]);
         }
         r->rms_raw[c] = moments_rms(&a->m_raw[c]);
         r->rms_den[c] = cfg->denoise ? moments_rms(&a->m_den[c]) : NAN;
@@ -279,6 +629,13 @@ gr_analysis_run(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis
             warn(r, "channel '%s': %lld samples at integer full scale (clipped?)",
                  rec->ch[c].name, r->clipped[c]);
     }
+    for (size_t c = 0; c < rec->nch; c++)
+        for (size_t k = 0; k < GR_HARM_MAX_ORDERS; k++)
+            r->raw[c].h[k].amp_order_peak = r->den[c].h[k].amp_order_peak = NAN;
+    if (rc == GR_OK && r->speed.source == GR_ORDERS_FROM_TACHO)
+        rc = order_harmonics(rec, cfg, r);
+    if (rc == GR_OK && cfg->tsa)
+        rc = run_tsa(rec, cfg, ratio, r);
     for (size_t k = 0; rc == GR_OK && k < r->raw[0].n; k++)
         if (!r->raw[0].h[k].found) {
             warn(r, "mesh orders %zu and above lie beyond what %g Hz can show (%g Hz)", k + 1,
