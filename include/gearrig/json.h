@@ -36,6 +36,8 @@ int gr_json_add_numbers(gr_json *parent, const char *key, const double *v, size_
 /* Write the document, indented, and a newline. GR_ENOMEM if any add failed, GR_EIO if
  * the stream reports an error. */
 int gr_json_write(const gr_json *root, FILE *f);
+/* The same, naming the file in the message ("stdout" for gr_json_write on stdout). */
+int gr_json_write_named(const gr_json *root, FILE *f, const char *name);
 
 /* Parse text into a document (for tests and for reading summaries back); NULL on error. */
 gr_json *gr_json_parse(const char *text);

@@ -8,6 +8,7 @@
 #define GEARRIG_PATH_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* rel as seen from the folder of base (base up to its last '/'), or rel itself when it is
  * absolute or base has no folder, into out (n bytes). GR_EINVAL naming both when it does
@@ -20,9 +21,24 @@ int gr_path_beside(const char *base, const char *rel, char *out, size_t n);
  * say why. Two spellings of one file not yet there resolve alike. */
 char *gr_path_resolve_new(const char *path);
 
+/* Open path to read as <what> ("config", "recording", ...), refusing before a byte is read
+ * anything but a regular file (a FIFO, which would block, a device such as /dev/zero, which
+ * never ends, a directory): GR_EIO "cannot open <what> (reason)" or "cannot read <what> from
+ * a FIFO (only regular files are read)", naming path, and -1 / NULL. errno is then ENOENT
+ * when path does not exist, EINVAL when it is not a regular file. A FIFO does not block the
+ * open (O_NONBLOCK). The descriptor is close-on-exec. */
+int gr_file_open_fd(const char *path, const char *what);
+FILE *gr_file_open(const char *path, const char *what);
+
+/* The largest file gr_file_read() reads: a report's summary.json is about 100 KB and its
+ * largest figure well under 1 MB, so 64 MiB is far beyond anything gearrig writes, and a
+ * bound on what a wrong file (a sparse one, a huge log) can make it allocate. */
+#define GR_FILE_READ_MAX (64 << 20)
+
 /* The whole of path in *data (NUL-terminated, the caller frees it) and its length in *len
- * (may be NULL). GR_EIO "cannot open <what> (reason)" or "cannot read <what>", or
- * GR_ENOMEM, naming path; *data is then NULL. */
+ * (may be NULL), through gr_file_open(). GR_EIO "cannot open <what> (reason)" or "cannot
+ * read <what>", GR_EFORMAT beyond GR_FILE_READ_MAX bytes, or GR_ENOMEM, naming path;
+ * *data is then NULL. */
 int gr_file_read(const char *path, const char *what, char **data, size_t *len);
 
 #endif

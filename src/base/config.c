@@ -13,6 +13,7 @@
 
 #include "gearrig/error.h"
 #include "gearrig/outfile.h"
+#include "gearrig/path.h"
 
 #include <ini.h>
 
@@ -171,7 +172,7 @@ static void
 line_text(const char *path, int line, char *out, size_t n)
 {
     out[0] = '\0';
-    FILE *f = strcmp(path, "-") == 0 ? NULL : fopen(path, "rb");
+    FILE *f = strcmp(path, "-") == 0 ? NULL : gr_file_open(path, "config");
     if (!f)
         return;
     size_t k = 0;
@@ -510,9 +511,10 @@ gr_config_load(const char *path, const gr_key_spec *schema, size_t nkeys)
         return NULL;
     }
     load_ctx x = {.c = c};
-    x.f = strcmp(path, "-") == 0 ? stdin : fopen(path, "r");
+    /* Only a regular file (path.h): a FIFO or a device would never end. stdin is the
+     * user's choice; the reader bounds each line, and a byte outside text ends the parse. */
+    x.f = strcmp(path, "-") == 0 ? stdin : gr_file_open(path, "config");
     if (!x.f) {
-        gr_error(GR_EIO, "cannot open config (%s): '%s'", strerror(errno), path);
         gr_config_free(c);
         return NULL;
     }

@@ -6,6 +6,7 @@
 #include "gearrig/hash.h"
 
 #include "gearrig/error.h"
+#include "gearrig/path.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -25,9 +26,9 @@ gr_fnv1a(uint64_t h, const void *data, size_t n)
 int
 gr_hash_file(const char *path, char hex[17])
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = gr_file_open(path, "a file to hash");
     if (!f)
-        return gr_error(GR_EIO, "cannot open (%s): '%s'", strerror(errno), path);
+        return gr_errcode();
     unsigned char buf[65536];
     uint64_t h = GR_FNV_OFFSET;
     size_t n;

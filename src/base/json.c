@@ -14,8 +14,10 @@
 
 #include <cjson/cJSON.h>
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include <threads.h>
 
 /* Set when an add fails; gr_json_write() reports it and clears it. Per thread. */
@@ -155,6 +157,12 @@ gr_json_add_numbers(gr_json *parent, const char *key, const double *v, size_t n)
 int
 gr_json_write(const gr_json *root, FILE *f)
 {
+    return gr_json_write_named(root, f, f == stdout ? "stdout" : "the output");
+}
+
+int
+gr_json_write_named(const gr_json *root, FILE *f, const char *name)
+{
     if (json_failed || !root) {
         json_failed = false;
         return gr_error(GR_ENOMEM, "out of memory building the JSON document: '%s'", "json");
@@ -163,8 +171,10 @@ gr_json_write(const gr_json *root, FILE *f)
     if (!text)
         return gr_error(GR_ENOMEM, "out of memory printing the JSON document: '%s'", "json");
     int rc = GR_OK;
+    errno = 0;
     if (fputs(text, f) == EOF || fputc('\n', f) == EOF || fflush(f) == EOF)
-        rc = gr_error(GR_EIO, "cannot write the JSON document: '%s'", "stdout");
+        rc = gr_error(GR_EIO, "cannot write the JSON document (%s): '%s'",
+                      strerror(errno ? errno : EIO), name);
     cJSON_free(text);
     return rc;
 }

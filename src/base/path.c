@@ -1,5 +1,12 @@
-/* src/base/path.c: resolving a file named relative to another file, and reading a file
- * whole (path.h). */
+/* src/base/path.c: resolving a file named relative to another file, opening an input so that
+ * nothing but a regular file is read, and reading a file whole (path.h).
+ *
+ * Every input gearrig reads by name (configs, sidecars, the recordings they name, sessions,
+ * claims, summaries, journals) is opened here first: a FIFO would block the open or the read
+ * forever and a device such as /dev/zero never ends, so both are refused before a byte is
+ * read. The open is O_NONBLOCK, so that a FIFO without a writer does not block in open(2)
+ * itself, and the file's kind comes from fstat on the descriptor opened, so that no rename
+ * between a check and the open can slip a FIFO in. */
 #define _XOPEN_SOURCE 700 /* realpath() */
 
 #include "gearrig/path.h"
@@ -8,9 +15,13 @@
 #include "gearrig/error.h"
 
 #include <errno.h>
+#include <stdbool.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 int
 gr_path_beside(const char *base, const char *rel, char *out, size_t n)
@@ -55,17 +66,83 @@ gr_path_resolve_new(const char *path)
     return out;
 }
 
+static const char *
+kind_name(mode_t m)
+{
+    return S_ISFIFO(m)   ? "a FIFO"
+           : S_ISCHR(m)  ? "a character device"
+           : S_ISBLK(m)  ? "a block device"
+           : S_ISDIR(m)  ? "a directory"
+           : S_ISSOCK(m) ? "a socket"
+                         : "not a regular file";
+}
+
+int
+gr_file_open_fd(const char *path, const char *what)
+{
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+        int e = errno;
+        gr_error(GR_EIO, "cannot open %s (%s): '%s'", what, strerror(e), path);
+        errno = e; /* ENOENT tells a caller that may start afresh (a journal) what happened */
+        return -1;
+    }
+    struct stat st;
+    if (fstat(fd, &st) != 0) {
+        int e = errno;
+        close(fd);
+        gr_error(GR_EIO, "cannot open %s (%s): '%s'", what, strerror(e), path);
+        errno = e;
+        return -1;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        close(fd);
+        gr_error(GR_EIO, "cannot read %s from %s (only regular files are read): '%s'", what,
+                 kind_name(st.st_mode), path);
+        errno = EINVAL;
+        return -1;
+    }
+    /* Back to blocking reads: O_NONBLOCK has no effect on a regular file, but a library given
+     * the descriptor need not know that. */
+    int fl = fcntl(fd, F_GETFL);
+    if (fl >= 0)
+        (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+    return fd;
+}
+
+FILE *
+gr_file_open(const char *path, const char *what)
+{
+    int fd = gr_file_open_fd(path, what);
+    if (fd < 0)
+        return NULL;
+    FILE *f = fdopen(fd, "rb");
+    if (!f) {
+        int e = errno;
+        close(fd);
+        gr_error(e == ENOMEM ? GR_ENOMEM : GR_EIO, "cannot open %s (%s): '%s'", what,
+                 strerror(e), path);
+        errno = e;
+    }
+    return f;
+}
+
 int
 gr_file_read(const char *path, const char *what, char **data, size_t *len)
 {
     *data = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = gr_file_open(path, what);
     if (!f)
-        return gr_error(GR_EIO, "cannot open %s (%s): '%s'", what, strerror(errno), path);
+        return gr_errcode();
     size_t cap = 1 << 16, n = 0, got;
     char *buf = gr_malloc(cap);
+    bool big = false;
     while (buf && (got = fread(buf + n, 1, cap - n - 1, f)) > 0) {
         n += got;
+        if (n > GR_FILE_READ_MAX) { /* a regular file may still be huge, or sparse */
+            big = true;
+            break;
+        }
         if (n + 1 == cap) { /* full but for the NUL: double it */
             char *p = gr_realloc(buf, cap * 2);
             if (!p) {
@@ -84,6 +161,11 @@ gr_file_read(const char *path, const char *what, char **data, size_t *len)
     if (bad) {
         free(buf);
         return gr_error(GR_EIO, "cannot read %s: '%s'", what, path);
+    }
+    if (big) {
+        free(buf);
+        return gr_error(GR_EFORMAT, "%s is larger than %d MiB, far more than gearrig writes: '%s'",
+                        what, GR_FILE_READ_MAX >> 20, path);
     }
     buf[n] = '\0';
     *data = buf;

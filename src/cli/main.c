@@ -12,6 +12,7 @@
 #include "gearrig/numeric.h"
 #include "gearrig/outfile.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -69,7 +70,24 @@ cli_version(void)
 int
 cli_flush_stdout(void)
 {
-    return fflush(stdout) == EOF ? gr_error(GR_EIO, "cannot write: '%s'", "stdout") : GR_OK;
+    /* A write that failed earlier (the error flag) counts even when this flush has nothing
+     * left to write; its errno is gone by then, and EIO stands for it. */
+    errno = 0;
+    if (fflush(stdout) != EOF && !ferror(stdout))
+        return GR_OK;
+    return gr_error(GR_EIO, "cannot write (%s): '%s'", strerror(errno ? errno : EIO), "stdout");
+}
+
+/* Whatever a command printed must have reached stdout: a command that succeeded but whose
+ * output was lost (a full disk, /dev/full, a closed pipe) exits 1, as coreutils' close_stdout
+ * does. Checked once here, so that no command (nor --help) can forget it. A command that
+ * failed already said why, and keeps its status. */
+static int
+finish(int status)
+{
+    if (status == CLI_EXIT_OK && cli_flush_stdout() != GR_OK)
+        return cli_fail();
+    return status;
 }
 
 static int
@@ -103,12 +121,12 @@ main(int argc, char **argv)
         return usage(CLI_EXIT_USAGE);
     const char *cmd = argv[1];
     if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0)
-        return usage(CLI_EXIT_OK);
+        return finish(usage(CLI_EXIT_OK));
     if (strcmp(cmd, "--version") == 0)
-        return cli_version();
+        return finish(cli_version());
     for (size_t i = 0; i < sizeof subcommands / sizeof subcommands[0]; i++)
         if (strcmp(cmd, subcommands[i].name) == 0)
-            return subcommands[i].run(argc - 1, argv + 1);
+            return finish(subcommands[i].run(argc - 1, argv + 1));
     if (cmd[0] == '-')
         fprintf(stderr, "gearrig: unknown option: '%s'\nTry 'gearrig --help'.\n", cmd);
     else

@@ -192,7 +192,7 @@ report_write_summary(const char *dir, const gr_json *root)
     char sp[4200];
     snprintf(sp, sizeof sp, "%s/summary.json", dir);
     gr_outfile *f = gr_outfile_open(sp);
-    int rc = f ? gr_json_write(root, gr_outfile_stream(f)) : GR_EIO;
+    int rc = f ? gr_json_write_named(root, gr_outfile_stream(f), sp) : GR_EIO;
     if (f && rc == GR_OK)
         rc = gr_outfile_commit(f);
     else if (f)

@@ -157,11 +157,18 @@ read_sidecar(const gr_config *c, gr_recording *r)
     int rc = gr_path_beside(path, file, r->path, sizeof r->path);
     if (rc != GR_OK)
         return rc;
-    /* fopen opens a folder for reading on Linux, which then reads as an empty file. */
+    /* fopen opens a folder for reading on Linux, which then reads as an empty file; a FIFO
+     * blocks and a device never ends. The source's open refuses them too (path.h), since the
+     * file may change after this check; here the message can name the line. */
     struct stat st;
-    if (stat(r->path, &st) == 0 && S_ISDIR(st.st_mode))
-        return gr_error(GR_EINVAL, "%s:%d: file names a directory, not a recording: '%s'", path,
-                        gr_config_line(c, "recording", "file"), r->path);
+    if (stat(r->path, &st) == 0 && !S_ISREG(st.st_mode))
+        return gr_error(GR_EINVAL, "%s:%d: file names %s, not a recording: '%s'", path,
+                        gr_config_line(c, "recording", "file"),
+                        S_ISDIR(st.st_mode)    ? "a directory"
+                        : S_ISFIFO(st.st_mode) ? "a FIFO"
+                        : S_ISCHR(st.st_mode)  ? "a character device"
+                                               : "something other than a regular file",
+                        r->path);
 
     bool gear = gr_config_has(c, "recording", "gear");
     bool cond = gr_config_has(c, "recording", "condition");
@@ -287,10 +294,9 @@ gr_recording_open(const char *sidecar, gr_recording *r)
     memset(r, 0, sizeof *r);
     snprintf(r->sidecar, sizeof r->sidecar, "%s", sidecar);
     /* Say what is missing in the recording's own words ("config" would mislead). */
-    FILE *probe = strcmp(sidecar, "-") == 0 ? stdin : fopen(sidecar, "r");
+    FILE *probe = strcmp(sidecar, "-") == 0 ? stdin : gr_file_open(sidecar, "the recording's sidecar");
     if (!probe)
-        return gr_error(GR_EIO, "cannot open the recording's sidecar (%s): '%s'",
-                        strerror(errno), sidecar);
+        return gr_errcode();
     if (probe != stdin)
         fclose(probe);
     gr_config *c = gr_config_load(sidecar, gr_recording_schema, gr_recording_schema_len);

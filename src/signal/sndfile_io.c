@@ -18,6 +18,7 @@
 
 #include "gearrig/alloc.h"
 #include "gearrig/error.h"
+#include "gearrig/path.h"
 #include "gearrig/recording.h"
 
 #include <sndfile.h>
@@ -224,12 +225,11 @@ sf_source_close(gr_source *base)
 gr_source *
 gr_sndfile_source_open(const char *path)
 {
-    /* libsndfile's message for a missing file is "System error"; fopen's errno is clearer. */
-    FILE *probe = fopen(path, "rb");
-    if (!probe) {
-        gr_error(GR_EIO, "cannot open recording (%s): '%s'", strerror(errno), path);
+    /* libsndfile's message for a missing file is "System error"; fopen's errno is clearer,
+     * and a FIFO or a device is refused before libsndfile blocks on it or reads it forever. */
+    FILE *probe = gr_file_open(path, "recording");
+    if (!probe)
         return NULL;
-    }
     int c = fgetc(probe);
     fclose(probe);
     if (c == EOF) {

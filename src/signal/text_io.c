@@ -21,6 +21,7 @@
 
 #include "gearrig/alloc.h"
 #include "gearrig/error.h"
+#include "gearrig/path.h"
 #include "gearrig/recording.h"
 
 #include <ctype.h>
@@ -329,8 +330,7 @@ gr_text_source_open(const char *path)
     }
     t->base.read = text_read;
     t->base.close = text_close;
-    if (!(t->f = fopen(path, "rb"))) {
-        gr_error(GR_EIO, "cannot open recording (%s): '%s'", strerror(errno), path);
+    if (!(t->f = gr_file_open(path, "recording"))) {
         text_close(&t->base);
         return NULL;
     }

@@ -1,0 +1,342 @@
+/* tests/test_limits.c: inputs that never end, outputs that cannot be written, names that are
+ * not text, and settings that would run for hours (issue 18, items 7, 11 and 12).
+ *
+ * Each case runs the real program. A FIFO without a writer blocks a plain open(2) forever
+ * and /dev/zero never ends, so each of those runs carries an alarm (set in the child before
+ * exec, where it survives the exec): a program that hangs dies of SIGALRM and the test fails
+ * with status 142 instead of hanging the suite. The alarm only catches a hang; the refusal
+ * itself comes before a byte is read, and is what the assertions check.
+ */
+#define _XOPEN_SOURCE 700 /* realpath, mkfifo */
+#include "testutil.h"
+
+#include "gearrig/error.h"
+#include "gearrig/json.h"
+
+#include <errno.h>
+#include <stdbool.h>
+#include <signal.h>
+#include <limits.h>
+
+/* Long enough that no loaded machine reaches it by mere slowness (every refusal here comes
+ * before any work), short enough that a hang fails the suite in reasonable time. */
+#define HANG_S 20
+
+typedef struct {
+    const char *out_path; /* stdout to this file (NULL: a temporary file, captured) */
+    const char *stdin_path;
+    const char *cwd;
+} run_opts;
+
+/* tu_run with stdout where opts say, and the alarm. */
+static tu_result
+run_v(const run_opts *o, const char *const *args)
+{
+    char *argv[40];
+    int argc = 0;
+    argv[argc++] = (char *)(uintptr_t)tu_program();
+    for (; *args && argc < 39; args++)
+        argv[argc++] = (char *)(uintptr_t)*args;
+    argv[argc] = NULL;
+    char outp[] = "/tmp/gearrig-out.XXXXXX", errp[] = "/tmp/gearrig-err.XXXXXX";
+    int fo = mkstemp(outp), fe = mkstemp(errp);
+    assert_true(fo >= 0 && fe >= 0);
+    char prog[PATH_MAX];
+    assert_non_null(realpath(argv[0], prog));
+    argv[0] = prog;
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int in = open(o->stdin_path ? o->stdin_path : "/dev/null", O_RDONLY);
+        int out = o->out_path ? open(o->out_path, O_WRONLY) : fo;
+        if (in < 0 || out < 0)
+            _exit(126);
+        dup2(in, 0);
+        dup2(out, 1);
+        dup2(fe, 2);
+        if (o->cwd && chdir(o->cwd) != 0)
+            _exit(126);
+        alarm(HANG_S);
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    close(fo);
+    close(fe);
+    tu_result r;
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    r.out = tu_read(outp);
+    r.err = tu_read(errp);
+    unlink(outp);
+    unlink(errp);
+    return r;
+}
+
+#define RUN(opts, ...) run_v((opts), (const char *const[]){__VA_ARGS__, NULL})
+
+/* A copy of rigdata/gmbp-1.ini in dir as name, with `file =` and `gear =` as given
+ * (absolute paths, so that the copy may sit anywhere). */
+static void
+write_sidecar(const char *dir, const char *name, const char *file, const char *gear)
+{
+    char *text = tu_read("rigdata/gmbp-1.ini");
+    assert_non_null(text);
+    char *f = strstr(text, "file = gmbp-1.wav\n");
+    char *g = strstr(text, "gear = ../configs/gmbp.ini\n");
+    assert_non_null(f);
+    assert_non_null(g);
+    *f = '\0';
+    *g = '\0';
+    char *mid = f + strlen("file = gmbp-1.wav\n");
+    char *end = g + strlen("gear = ../configs/gmbp.ini\n");
+    char buf[8192];
+    snprintf(buf, sizeof buf, "%sfile = %s\n%sgear = %s\n%s", text, file, mid, gear, end);
+    tu_write(tu_path(dir, name), buf);
+    free(text);
+}
+
+static char *
+abs_path(const char *p)
+{
+    char *r = realpath(p, NULL);
+    assert_non_null(r);
+    return r;
+}
+
+/* ---- item 7: a FIFO or a device in any input's place ---- */
+
+typedef struct {
+    const char *what;
+    /* "@F" stands for the FIFO or the device (its whole path), "@f" for the word "fifo" or
+     * "zero" in names built on it, "@D" for the test's folder. */
+    const char *args[20];
+    const char *says; /* NULL: the message names the FIFO or the device */
+} input_case;
+
+static void
+expand(const input_case *c, const char *dir, const char *bad, const char *word,
+       const char **out, char store[][700])
+{
+    size_t n = 0;
+    for (; c->args[n]; n++) {
+        char *s = store[n];
+        size_t k = 0;
+        for (const char *p = c->args[n]; *p && k < 600; p++) {
+            const char *sub = p[0] != '@' ? NULL
+                              : p[1] == 'F' ? bad
+                              : p[1] == 'f' ? word
+                              : p[1] == 'D' ? dir
+                                            : NULL;
+            if (sub) {
+                k += (size_t)snprintf(s + k, 700 - k, "%s", sub);
+                p++;
+            } else {
+                s[k++] = *p;
+            }
+        }
+        s[k] = '\0';
+        out[n] = s;
+    }
+    out[n] = NULL;
+}
+
+static void
+test_a_fifo_or_a_device_in_place_of_any_input_is_refused_before_reading(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    char *root = abs_path(".");
+    char gear[PATH_MAX + 32], wav[PATH_MAX + 32];
+    snprintf(gear, sizeof gear, "%s/configs/gmbp.ini", root);
+    snprintf(wav, sizeof wav, "%s/rigdata/gmbp-1.wav", root);
+    assert_int_equal(mkfifo(tu_path(dir, "fifo"), 0600), 0);
+    assert_int_equal(symlink("/dev/zero", tu_path(dir, "zero")), 0);
+    char fifo[600], zero[600];
+    snprintf(fifo, sizeof fifo, "%s", tu_path(dir, "fifo"));
+    snprintf(zero, sizeof zero, "%s", tu_path(dir, "zero"));
+    /* Sidecars whose recording, or whose gear config, is the FIFO or the device. */
+    write_sidecar(dir, "file-fifo.ini", fifo, gear);
+    write_sidecar(dir, "file-zero.ini", zero, gear);
+    write_sidecar(dir, "gear-fifo.ini", wav, fifo);
+    write_sidecar(dir, "gear-zero.ini", wav, zero);
+    /* A report folder whose summary.json is the FIFO or the device. */
+    assert_int_equal(mkdir(tu_path(dir, "rep-fifo"), 0755), 0);
+    assert_int_equal(mkdir(tu_path(dir, "rep-zero"), 0755), 0);
+    assert_int_equal(symlink(fifo, tu_path(dir, "rep-fifo/summary.json")), 0);
+    assert_int_equal(symlink("/dev/zero", tu_path(dir, "rep-zero/summary.json")), 0);
+
+    const input_case cases[] = {
+        {"gear config", {"geometry", "@F"}, NULL},
+        {"gear config (stiffness)", {"stiffness", "@F"}, NULL},
+        {"sidecar", {"analyze", "@F"}, NULL},
+        {"sidecar's file =", {"analyze", "@D/file-@f.ini"}, NULL},
+        {"sidecar's gear =", {"analyze", "@D/gear-@f.ini"}, NULL},
+        {"session", {"report", "@F", "-o", "@D/out"}, NULL},
+        {"claims file", {"claims", "@F"}, NULL},
+        {"summary", {"claims", "configs/claims.ini", "--summary", "@F"}, NULL},
+        {"sweep config", {"sweep", "@F", "--param", "damping", "--from", "0.05", "--to", "0.06",
+                          "--steps", "2"}, NULL},
+        {"journal", {"sweep", "configs/gmbp.ini", "--param", "damping", "--from", "0.05", "--to",
+                     "0.06", "--steps", "2", "--transient-periods", "10", "--sample-periods", "32",
+                     "--journal", "@F"}, NULL},
+        {"previous report's summary.json", {"report", "-o", "@D/rep-@f"},
+         /* refused before anything is computed, as any folder that is not a report */
+         "not a gearrig report"},
+    };
+    const char *bads[2] = {"fifo", "zero"};
+    int failed = 0; /* every case is run, so that one failure does not hide the others */
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        for (int b = 0; b < 2; b++) {
+            char store[20][700];
+            const char *args[21];
+            expand(&cases[i], dir, b ? zero : fifo, bads[b], args, store);
+            run_opts o = {0};
+            tu_result r = run_v(&o, args);
+            bool named = cases[i].says ? strstr(r.err, cases[i].says) != NULL
+                                       : strstr(r.err, b ? "a character device" : "a FIFO") != NULL;
+            if (r.status != 1 || !named) {
+                print_message("%s as %s: status %d, stderr: %s\n", bads[b], cases[i].what,
+                              r.status, r.err);
+                failed++;
+            }
+            tu_run_free(&r);
+        }
+    }
+    assert_int_equal(failed, 0);
+    /* The inputs are still what they were: a FIFO and a link to the device. */
+    struct stat st;
+    assert_int_equal(stat(fifo, &st), 0);
+    assert_true(S_ISFIFO(st.st_mode));
+    free(root);
+    tu_rmdir(dir);
+}
+
+/* A summary in a regular file, but larger than any summary: refused, not read whole. */
+static void
+test_a_huge_summary_is_refused_by_its_size(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    const char *big = tu_path(dir, "big.json");
+    int fd = open(big, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    assert_true(fd >= 0);
+    /* Sparse: 1 GiB of zeros that takes no disk. */
+    assert_int_equal(ftruncate(fd, (off_t)1 << 30), 0);
+    close(fd);
+    run_opts o = {0};
+    tu_result r = RUN(&o, "claims", "configs/claims.ini", "--summary", big);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "larger than 64 MiB");
+    tu_assert_contains(r.err, "big.json");
+    tu_run_free(&r);
+    tu_rmdir(dir);
+}
+
+/* ---- item 11: a failed write to stdout ---- */
+
+#define CLAIMS_OK                                                                               \
+    "[claims]\nsummary = s.json\ngmbp = G\nosg = O\n"                                           \
+    "[claim.1]\nstatement = s\nwhere = w\nmetric = gmbp_rms_below_osg\nlocation = a\n"          \
+    "direction = y\nexpect_simulation = holds\nnote = n\n"
+/* G's band RMS 1 is below O's 2: the claim holds, as expected, and claims exits 0. */
+#define SUMMARY_OK                                                                              \
+    "{\"setups\": [{\"design\": \"G\", \"condition\": \"1\", \"simulation\": {\"channels\": "     \
+    "[{\"location\": \"a\", \"direction\": \"y\", \"band_rms\": 1}]}}, {\"design\": \"O\", "      \
+    "\"condition\": \"1\", \"simulation\": {\"channels\": [{\"location\": \"a\", "              \
+    "\"direction\": \"y\", \"band_rms\": 2}]}}]}\n"
+
+static void
+test_every_command_exits_1_when_stdout_cannot_be_written(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    tu_write(tu_path(dir, "c.ini"), CLAIMS_OK);
+    tu_write(tu_path(dir, "s.json"), SUMMARY_OK);
+    char claims[600], simdir[600], orbdir[600];
+    snprintf(claims, sizeof claims, "%s", tu_path(dir, "c.ini"));
+    snprintf(simdir, sizeof simdir, "%s", tu_path(dir, "sim"));
+    snprintf(orbdir, sizeof orbdir, "%s", tu_path(dir, "orb"));
+    assert_int_equal(mkdir(simdir, 0755), 0);
+    assert_int_equal(mkdir(orbdir, 0755), 0);
+    const char *cases[][24] = {
+        {"--help"},
+        {"--version"},
+        {"geometry", "--help"},
+        {"geometry", "configs/gmbp.ini"},
+        {"geometry", "--json", "configs/gmbp.ini"},
+        {"geometry", "--schema"},
+        {"stiffness", "configs/gmbp.ini"},
+        {"stiffness", "--help"},
+        {"friction", "configs/gmbp.ini"},
+        {"friction", "--help"},
+        {"analyze", "rigdata/gmbp-1.ini"},
+        {"analyze", "--schema"},
+        {"analyze", "--help"},
+        {"compare", "rigdata/gmbp-1.ini", "rigdata/gmbp-2.ini"},
+        {"compare", "--help"},
+        {"claims", claims},
+        {"claims", claims, "--json"},
+        {"claims", "--help"},
+        {"sweep", "configs/gmbp.ini", "--param", "damping", "--from", "0.05", "--to", "0.06",
+         "--steps", "2", "--transient-periods", "10", "--sample-periods", "32"},
+        {"sweep", "configs/gmbp.ini", "--param", "damping", "--from", "0.05", "--to", "0.06",
+         "--steps", "2", "--transient-periods", "10", "--sample-periods", "32", "--json"},
+        {"sweep", "--help"},
+        {"simulate", "configs/gmbp.ini", "--condition", "1", "-o", simdir},
+        {"simulate", "--help"},
+        {"orbit", "configs/gmbp.ini", "--param", "damping", "--value", "0.05",
+         "--transient-periods", "10", "--periods", "32", "-o", orbdir},
+        {"orbit", "--help"},
+        {"report", "--help"},
+    };
+    int failed = 0;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        /* First to a file: the case is meaningful only if it exits 0 with output. */
+        run_opts ok = {0};
+        tu_result r = run_v(&ok, cases[i]);
+        if (r.status != 0 || !r.out || !*r.out)
+            fail_msg("'%s %s' to a file: status %d, %zu bytes out, stderr: %s", cases[i][0],
+                     cases[i][1] ? cases[i][1] : "", r.status, r.out ? strlen(r.out) : 0, r.err);
+        tu_run_free(&r);
+        run_opts full = {.out_path = "/dev/full"};
+        r = run_v(&full, cases[i]);
+        if (r.status != 1 || !strstr(r.err, "'stdout'") || !strstr(r.err, "No space left")) {
+            print_message("'%s %s' to /dev/full: status %d, stderr: %s\n", cases[i][0],
+                          cases[i][1] ? cases[i][1] : "", r.status, r.err);
+            failed++;
+        }
+        tu_run_free(&r);
+    }
+    assert_int_equal(failed, 0);
+    tu_rmdir(dir);
+}
+
+/* report writes summary.json through gr_json_write_named: a failed write names that file,
+ * not stdout (it did before 2026-12-19). */
+static void
+test_a_failed_json_write_names_its_file_and_the_reason(void **state)
+{
+    (void)state;
+    FILE *f = fopen("/dev/full", "w");
+    assert_non_null(f);
+    gr_json *doc = gr_json_object();
+    gr_json_add_string(doc, "k", "v");
+    assert_int_equal(gr_json_write_named(doc, f, "rep.tmp.X/summary.json"), GR_EIO);
+    tu_assert_contains(gr_errmsg(), "No space left on device");
+    tu_assert_contains(gr_errmsg(), "'rep.tmp.X/summary.json'");
+    gr_json_free(doc);
+    fclose(f);
+}
+
+int
+main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_a_fifo_or_a_device_in_place_of_any_input_is_refused_before_reading),
+        cmocka_unit_test(test_a_huge_summary_is_refused_by_its_size),
+        cmocka_unit_test(test_every_command_exits_1_when_stdout_cannot_be_written),
+        cmocka_unit_test(test_a_failed_json_write_names_its_file_and_the_reason),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
