@@ -418,6 +418,153 @@ test_ueda_oscillator_is_chaotic_with_or_without_an_exponent(void **state)
     gr_poincare_free(&p);
 }
 
+/* ---- the neighbour search against all pairs ---- */
+
+/* The stretching rate by trying every pair, as poincare.c computed it before its k-d tree
+ * (2026-12-19): the reference the tree must equal bit for bit. */
+static double
+stretching_brute(const gr_poincare *p, const double *tol)
+{
+    const size_t m = p->count, n = p->n;
+    double sum = 0.0;
+    size_t used = 0;
+    for (size_t k = 0; k + 1 < m; k++) {
+        size_t best = m;
+        double dbest = INFINITY;
+        for (size_t j = 0; j + 1 < m; j++) {
+            if (j == k)
+                continue;
+            double s2 = 0.0;
+            for (size_t i = 0; i < n; i++) {
+                double d = (p->pts[k * n + i] - p->pts[j * n + i]) / tol[i];
+                s2 += d * d;
+            }
+            double d = sqrt(s2);
+            if (d > 1.0 && d < dbest) {
+                dbest = d;
+                best = j;
+            }
+        }
+        if (best == m)
+            continue;
+        double s2 = 0.0;
+        for (size_t i = 0; i < n; i++) {
+            double d = (p->pts[(k + 1) * n + i] - p->pts[(best + 1) * n + i]) / tol[i];
+            s2 += d * d;
+        }
+        double next = sqrt(s2);
+        if (next > 0.0) {
+            sum += log(next / dbest);
+            used++;
+        }
+    }
+    return used ? sum / (double)used : NAN;
+}
+
+static void
+assert_same_stretching(const gr_poincare *p, const double *tol, const char *what)
+{
+    double fast = gr_neighbour_stretching(p, tol), ref = stretching_brute(p, tol);
+    if (!(fast == ref || (isnan(fast) && isnan(ref))))
+        fail_msg("%s: tree %.17g, all pairs %.17g", what, fast, ref);
+}
+
+/* xorshift64*: a fixed, portable sequence, uniform in [0, 1). */
+static double
+uniform(uint64_t *s)
+{
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return (double)((*s * 2685821657736338717ULL) >> 11) * 0x1p-53;
+}
+
+static void
+test_the_neighbour_tree_equals_all_pairs_on_random_and_known_orbits(void **state)
+{
+    (void)state;
+    uint64_t seed = 0x9e3779b97f4a7c15ULL;
+    /* (a) random clouds in 1 to 6 dimensions, tolerances of different sizes per state, so
+     * that some pairs fall inside the same-point ball and are skipped */
+    for (size_t n = 1; n <= 6; n++) {
+        gr_poincare p = {.n = n, .count = 1500};
+        p.pts = malloc(p.count * n * sizeof *p.pts);
+        double tol[6];
+        for (size_t i = 0; i < n; i++)
+            tol[i] = (n == 1 ? 1e-5 : 1e-3) * (double)(i + 1);
+        for (size_t i = 0; i < p.count * n; i++)
+            p.pts[i] = uniform(&seed) * (1.0 + (double)(i % n));
+        char what[32];
+        snprintf(what, sizeof what, "random, %zu states", n);
+        assert_same_stretching(&p, tol, what);
+        free(p.pts);
+    }
+    /* (b) a shuffled integer lattice, tolerance 1: a neighbour at distance exactly 1 is the
+     * same point (d > 1 is required), so each has four at sqrt 2 and the smallest index must
+     * win the tie; a quarter of the points are repeated, distance 0 */
+    {
+        const size_t side = 30, nl = side * side, extra = nl / 4;
+        gr_poincare p = {.n = 2, .count = nl + extra};
+        p.pts = malloc(p.count * 2 * sizeof *p.pts);
+        size_t *order = malloc(p.count * sizeof *order);
+        for (size_t i = 0; i < p.count; i++)
+            order[i] = i < nl ? i : (size_t)(uniform(&seed) * (double)nl);
+        for (size_t i = p.count - 1; i > 0; i--) {
+            size_t j = (size_t)(uniform(&seed) * (double)(i + 1));
+            size_t t = order[i];
+            order[i] = order[j];
+            order[j] = t;
+        }
+        for (size_t i = 0; i < p.count; i++) {
+            p.pts[2 * i] = (double)(order[i] % side);
+            p.pts[2 * i + 1] = (double)(order[i] / side);
+        }
+        const double tol[2] = {1.0, 1.0};
+        assert_same_stretching(&p, tol, "lattice with ties and repeats");
+        free(order);
+        free(p.pts);
+    }
+    /* (c) orbits of the systems above, sampled by the flow: the chaotic tent and Ueda
+     * sections, and the quasi-periodic ellipse, with the tolerances gr_classify uses (rtol
+     * 1e-5 of each state's extent) */
+    {
+        mapflow m = {.r = 1.9, .tent = true};
+        gr_system sys = mapflow_system();
+        const double y0[2] = {0.3, 0.3};
+        gr_poincare_cfg cfg = {.transient_periods = 50, .sample_periods = 1200};
+        gr_poincare p;
+        gr_class c;
+        sample(&sys, &m, y0, &cfg, &p, &c);
+        const double tol[2] = {1e-5 * p.extent[0], 1e-5 * p.extent[1]};
+        assert_same_stretching(&p, tol, "tent map flow");
+        gr_poincare_free(&p);
+    }
+    {
+        gr_system sys = {.n = 2, .rhs = ueda_rhs, .period = 2.0 * GR_PI,
+                         .ode = {.method = GR_ODE_ADAMS, .rtol = 1e-9, .atol = 1e-9}};
+        const double y0[2] = {2.5, 0.0};
+        gr_poincare_cfg cfg = {.transient_periods = 50, .sample_periods = 1000};
+        gr_poincare p;
+        gr_class c;
+        sample(&sys, NULL, y0, &cfg, &p, &c);
+        const double tol[2] = {1e-5 * p.extent[0], 1e-5 * p.extent[1]};
+        assert_same_stretching(&p, tol, "Ueda");
+        gr_poincare_free(&p);
+    }
+    {
+        gr_system sys = {.n = 2, .rhs = twofreq_rhs, .period = 2.0 * GR_PI,
+                         .ode = tight(GR_ODE_ADAMS)};
+        const double y0[2] = {0.0, 0.0};
+        gr_poincare_cfg cfg = {.transient_periods = 60, .sample_periods = 1000};
+        gr_poincare p;
+        gr_class c;
+        sample(&sys, NULL, y0, &cfg, &p, &c);
+        const double tol[2] = {1e-5 * p.extent[0], 1e-5 * p.extent[1]};
+        assert_same_stretching(&p, tol, "two frequencies");
+        gr_poincare_free(&p);
+    }
+}
+
 /* ---- refusals ---- */
 
 static double
@@ -534,6 +681,7 @@ main(void)
         cmocka_unit_test(test_logistic_flow_is_period_two_at_the_closed_form_pair),
         cmocka_unit_test(test_logistic_flow_cascade_periods_one_to_sixteen_and_the_window_three),
         cmocka_unit_test(test_tent_flow_is_chaotic_by_the_neighbour_rule),
+        cmocka_unit_test(test_the_neighbour_tree_equals_all_pairs_on_random_and_known_orbits),
         cmocka_unit_test(test_weak_chaos_and_a_period_beyond_sixteen_by_the_neighbour_rule),
         cmocka_unit_test(test_two_incommensurate_frequencies_are_quasi_periodic),
         cmocka_unit_test(test_ueda_oscillator_is_chaotic_with_or_without_an_exponent),

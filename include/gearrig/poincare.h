@@ -178,4 +178,12 @@ void gr_poincare_free(gr_poincare *p);
 int gr_classify(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *cfg,
                 double lambda_per_period, double lambda_se_per_period, gr_class *out);
 
+/* The nearest-neighbour stretching rate of rule (4) [1/period]: for each sample k < count - 1,
+ * its nearest sample j < count - 1 (j != k, the smallest j among equal distances) among
+ * those farther than 1 in the scaled distance sqrt(sum_i ((y_k,i - y_j,i) / tol_i)^2), and
+ * the mean of log(|y_k+1 - y_j+1| / |y_k - y_j|) over the pairs whose later distance is
+ * positive; NaN when none is. tol: n positive scales. O(count log count) for the sets a
+ * section holds (a k-d tree; poincare.c). */
+double gr_neighbour_stretching(const gr_poincare *p, const double *tol);
+
 #endif

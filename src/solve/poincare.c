@@ -13,6 +13,7 @@
 #include "gearrig/error.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -401,27 +402,210 @@ distance(const gr_poincare *p, const double *tol, size_t a, size_t b)
     return sqrt(s);
 }
 
+/* ---- nearest neighbours outside the same-point ball ----
+ *
+ * The neighbour rule needs, for each sample k < m - 1, the sample j < m - 1, j != k,
+ * nearest to it in tolerance units among those farther than 1 (nearer ones are the same
+ * point), the smallest j among equal distances. Searching all pairs is O(m^2): 200,000
+ * samples took 786 s. A k-d tree gives the same j in O(log m) per query for the sets a
+ * section holds (points on a curve, a torus, a strange attractor: of low dimension).
+ *
+ * The tree is implicit: idx holds the samples, each range [lo, hi) is a node whose point
+ * is idx[mid], mid = lo + (hi - lo) / 2, split on dimension dim[mid] at that point's
+ * coordinate, with [lo, mid) no greater and (mid, hi) no smaller along it. The search
+ * (Friedman, Bentley and Finkel, ACM TOMS 3 (1977) 209, with Arya and Mount's incremental
+ * distance) keeps, per dimension, how far the query lies outside the current cell, and
+ * enters the far side of a split only when that bound does not exceed the best distance so
+ * far. Each candidate's distance is computed by distance() itself, and each bound from the
+ * same per-component terms, (a_i - b_i) / tol_i: rounding is monotonic, so a term of a
+ * point beyond the split is never smaller than the split's own term, and only the order of
+ * the sums differs, by a few ulps, which the margin of the prune test covers. The pair
+ * chosen, hence the sum below, is the brute force's bit for bit (tested against it in
+ * test_poincare.c).
+ *
+ * Worst case: the points within distance 1 of a query are visited though never chosen, so
+ * a section of m samples all within a few tolerances of one another costs O(m^2) still;
+ * such a section is periodic and never reaches this rule. */
+
+typedef struct {
+    const gr_poincare *p;
+    const double *tol;
+    size_t *idx;         /* samples 0 .. m - 2 in tree order */
+    unsigned char *dim;  /* dim[mid]: the split dimension of the node whose point is idx[mid] */
+    double *off;         /* per dimension: how far the query lies outside the cell, scaled */
+    size_t k;            /* the query */
+    size_t best;         /* its nearest so far (m: none) */
+    double dbest;
+} nn_tree;
+
+static double
+key(const nn_tree *t, size_t i, size_t d)
+{
+    return t->p->pts[i * t->p->n + d];
+}
+
+static void
+swap_idx(size_t *a, size_t *b)
+{
+    size_t x = *a;
+    *a = *b;
+    *b = x;
+}
+
+/* Reorder idx[lo, hi) so that idx[kth] holds the element of that rank along d, with no
+ * greater key before it and no smaller after (quickselect with a three-way partition, so
+ * that runs of equal keys cannot stall it). */
+static void
+select_kth(nn_tree *t, size_t lo, size_t hi, size_t kth, size_t d)
+{
+    size_t *idx = t->idx;
+    while (hi - lo > 1) {
+        double a = key(t, idx[lo], d), b = key(t, idx[lo + (hi - lo) / 2], d),
+               c = key(t, idx[hi - 1], d);
+        double pv = a < b ? (b < c ? b : a < c ? c : a) : (a < c ? a : b < c ? c : b);
+        size_t lt = lo, i = lo, gt = hi;
+        while (i < gt) {
+            double v = key(t, idx[i], d);
+            if (v < pv)
+                swap_idx(&idx[lt++], &idx[i++]);
+            else if (v > pv)
+                swap_idx(&idx[i], &idx[--gt]);
+            else
+                i++;
+        }
+        if (kth < lt)
+            hi = lt;
+        else if (kth >= gt)
+            lo = gt;
+        else
+            return;
+    }
+}
+
+static void
+build(nn_tree *t, size_t lo, size_t hi)
+{
+    const size_t n = t->p->n;
+    while (hi - lo >= 2) {
+        size_t d = 0;
+        double widest = -1.0;
+        for (size_t i = 0; i < n; i++) { /* split where the cell is widest, in tolerances */
+            double lo_v = INFINITY, hi_v = -INFINITY;
+            for (size_t r = lo; r < hi; r++) {
+                double v = key(t, t->idx[r], i);
+                lo_v = fmin(lo_v, v);
+                hi_v = fmax(hi_v, v);
+            }
+            double w = (hi_v - lo_v) / t->tol[i];
+            if (w > widest) {
+                widest = w;
+                d = i;
+            }
+        }
+        size_t mid = lo + (hi - lo) / 2;
+        select_kth(t, lo, hi, mid, d);
+        t->dim[mid] = (unsigned char)d;
+        build(t, lo, mid);
+        lo = mid + 1; /* the right half by iteration */
+    }
+}
+
+static void
+consider(nn_tree *t, size_t j)
+{
+    if (j == t->k)
+        return;
+    double d = distance(t->p, t->tol, t->k, j);
+    if (d > 1.0 && (d < t->dbest || (d == t->dbest && j < t->best))) {
+        t->dbest = d;
+        t->best = j;
+    }
+}
+
+/* rd: the squared lower bound on the distance from the query to the cell [lo, hi). */
+static void
+search(nn_tree *t, size_t lo, size_t hi, double rd)
+{
+    if (lo >= hi)
+        return;
+    size_t mid = lo + (hi - lo) / 2, j = t->idx[mid];
+    consider(t, j);
+    if (hi - lo == 1)
+        return;
+    size_t d = t->dim[mid];
+    double diff = (t->p->pts[t->k * t->p->n + d] - t->p->pts[j * t->p->n + d]) / t->tol[d];
+    bool left = diff < 0.0; /* the query is before the split: [lo, mid) is the near side */
+    search(t, left ? lo : mid + 1, left ? mid : hi, rd);
+    double old = t->off[d];
+    double far = rd - old * old + diff * diff;
+    /* A relative margin of 1e-9 on the squared distance: far more than the few ulps by which
+     * a sum in another order can differ, so no equal or nearer point is pruned. */
+    if (!(far <= t->dbest * t->dbest * (1.0 + 1e-9)))
+        return;
+    t->off[d] = diff;
+    search(t, left ? mid + 1 : lo, left ? hi : mid, far);
+    t->off[d] = old;
+}
+
+/* The same choice by trying every pair: for sections holding a non-finite value, which
+ * the tree's ordering cannot take, and when memory for the tree runs out. */
+static size_t
+nearest_brute(const gr_poincare *p, const double *tol, size_t k, double *dbest)
+{
+    const size_t m = p->count;
+    size_t best = m;
+    *dbest = INFINITY;
+    for (size_t j = 0; j + 1 < m; j++) {
+        if (j == k)
+            continue;
+        double d = distance(p, tol, k, j);
+        if (d > 1.0 && d < *dbest) {
+            *dbest = d;
+            best = j;
+        }
+    }
+    return best;
+}
+
 /* Mean log stretching over one period of nearest-neighbour pairs of samples (distances in
  * tolerance units; pairs within the same-point tolerance are skipped): an estimate of the
  * largest exponent per period from the section alone, after Rosenstein et al., Physica D
  * 65 (1993) 117, with a look-ahead of one period. NaN when no pair qualifies. */
-static double
-neighbour_stretching(const gr_poincare *p, const double *tol)
+double
+gr_neighbour_stretching(const gr_poincare *p, const double *tol)
 {
-    const size_t m = p->count;
+    const size_t m = p->count, n = p->n;
+    if (m < 2)
+        return NAN;
+    bool finite = n <= 255; /* dim[] holds a dimension in a byte */
+    for (size_t i = 0; finite && i < m * n; i++)
+        finite = isfinite(p->pts[i]);
+    nn_tree t = {.p = p, .tol = tol};
+    if (finite) {
+        t.idx = malloc((m - 1) * sizeof *t.idx);
+        t.dim = malloc(m - 1);
+        t.off = calloc(n, sizeof *t.off);
+    }
+    bool tree = finite && t.idx && t.dim && t.off;
+    if (tree) {
+        for (size_t i = 0; i + 1 < m; i++)
+            t.idx[i] = i;
+        build(&t, 0, m - 1);
+    }
     double sum = 0.0;
     size_t used = 0;
     for (size_t k = 0; k + 1 < m; k++) {
-        size_t best = m;
-        double dbest = INFINITY;
-        for (size_t j = 0; j + 1 < m; j++) {
-            if (j == k)
-                continue;
-            double d = distance(p, tol, k, j);
-            if (d > 1.0 && d < dbest) {
-                dbest = d;
-                best = j;
-            }
+        size_t best;
+        double dbest;
+        if (tree) {
+            t.k = k;
+            t.best = m;
+            t.dbest = INFINITY;
+            search(&t, 0, m - 1, 0.0);
+            best = t.best;
+            dbest = t.dbest;
+        } else {
+            best = nearest_brute(p, tol, k, &dbest);
         }
         if (best == m)
             continue;
@@ -431,6 +615,9 @@ neighbour_stretching(const gr_poincare *p, const double *tol)
             used++;
         }
     }
+    free(t.idx);
+    free(t.dim);
+    free(t.off);
     return used ? sum / (double)used : NAN;
 }
 
@@ -531,7 +718,7 @@ gr_classify(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *c
         out->lambda_used = true;
         out->motion = lambda_per_period > bar ? GR_MOTION_CHAOTIC : GR_MOTION_QUASIPERIODIC;
     } else {
-        out->nu_per_period = neighbour_stretching(p, tol);
+        out->nu_per_period = gr_neighbour_stretching(p, tol);
         out->motion = out->nu_per_period > cfg->nu_chaos ? GR_MOTION_CHAOTIC
                                                          : GR_MOTION_QUASIPERIODIC;
     }
