@@ -141,6 +141,75 @@ if cc -std=c11 -O2 -fopenmp -D_POSIX_C_SOURCE=200809L -Iinclude "$tmp/bench_swee
     done
 fi
 
+# section: the neighbour rule of the classification (issue 18, item 8): the stretching rate
+# of a section of m samples, through the k-d tree (gr_neighbour_stretching) and by all pairs
+# (the code before 2026-12-19, kept here as the reference; only up to 20,000, since 200,000
+# takes minutes). The section: the Henon map (a = 1.4, b = 0.3), a chaotic attractor of
+# dimension 1.26, delay-embedded in 6 states as a gear section of 6 states would be.
+cat >"$tmp/bench_nn.c" <<'CEOF'
+#include "gearrig/poincare.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+static double now(void)
+{
+    struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+static double brute(const gr_poincare *p, const double *tol)
+{
+    size_t m = p->count, n = p->n, used = 0;
+    double sum = 0.0;
+    for (size_t k = 0; k + 1 < m; k++) {
+        size_t best = m; double db = INFINITY;
+        for (size_t j = 0; j + 1 < m; j++) {
+            if (j == k) continue;
+            double s = 0.0;
+            for (size_t i = 0; i < n; i++) { double d = (p->pts[k*n+i] - p->pts[j*n+i]) / tol[i]; s += d*d; }
+            double d = sqrt(s);
+            if (d > 1.0 && d < db) { db = d; best = j; }
+        }
+        if (best == m) continue;
+        double s = 0.0;
+        for (size_t i = 0; i < n; i++) { double d = (p->pts[(k+1)*n+i] - p->pts[(best+1)*n+i]) / tol[i]; s += d*d; }
+        if (sqrt(s) > 0.0) { sum += log(sqrt(s) / db); used++; }
+    }
+    return used ? sum / (double)used : NAN;
+}
+int main(int argc, char **argv)
+{
+    size_t brute_max = argc > 1 ? (size_t)atol(argv[1]) : 20000;
+    const size_t sizes[3] = {5000, 20000, 200000};
+    for (int s = 0; s < 3; s++) {
+        size_t m = sizes[s], n = 6;
+        gr_poincare p = {.n = n, .count = m};
+        p.pts = malloc(m * n * sizeof *p.pts);
+        double x = 0.1, y = 0.0, hist[6] = {0};
+        for (size_t k = 0; k < m + 1000; k++) {
+            double xn = 1.0 - 1.4 * x * x + y; y = 0.3 * x; x = xn;
+            for (int i = 5; i > 0; i--) hist[i] = hist[i - 1];
+            hist[0] = x;
+            if (k >= 1000) for (size_t i = 0; i < n; i++) p.pts[(k - 1000) * n + i] = hist[i];
+        }
+        double tol[6]; for (int i = 0; i < 6; i++) tol[i] = 1e-5 * 2.5;
+        double t0 = now(), fast = gr_neighbour_stretching(&p, tol), t1 = now();
+        printf("classify: neighbour rule, %zu samples of 6 states (Henon, embedded): k-d tree %.3f s", m, t1 - t0);
+        if (m <= brute_max) {
+            double ref = brute(&p, tol), t2 = now();
+            printf(", all pairs %.3f s, %s", t2 - t1, fast == ref ? "same result" : "RESULTS DIFFER");
+        }
+        printf(" (nu %.4f per period)\n", fast);
+        free(p.pts);
+    }
+    return 0;
+}
+CEOF
+if cc -std=c11 -O2 -fopenmp -D_POSIX_C_SOURCE=200809L -Iinclude "$tmp/bench_nn.c" \
+        libgearrig.a $libs -lm -o "$tmp/bench_nn"; then
+    "$tmp/bench_nn" "${BENCH_NN_BRUTE_MAX:-20000}"
+fi
+
 # section: tooth friction (issue 4), the whole program run on both designs at Table 3 (mesh
 # built, 201 positions, four models, JSON out), then the cost of one more position along the
 # path (load share lookup, contact state, the four models; the text output prints 20 rows

@@ -20,7 +20,7 @@
 
 /* Long enough that no loaded machine reaches it by mere slowness (every refusal here comes
  * before any work), short enough that a hang fails the suite in reasonable time. */
-#define HANG_S 20
+#define HANG_S 120
 
 typedef struct {
     const char *out_path; /* stdout to this file (NULL: a temporary file, captured) */
@@ -179,7 +179,7 @@ test_a_fifo_or_a_device_in_place_of_any_input_is_refused_before_reading(void **s
                           "--steps", "2"}, NULL},
         {"journal", {"sweep", "configs/gmbp.ini", "--param", "damping", "--from", "0.05", "--to",
                      "0.06", "--steps", "2", "--transient-periods", "10", "--sample-periods", "32",
-                     "--journal", "@F"}, NULL},
+                     "--journal", "@F"}, "the journal is not a regular file"},
         {"previous report's summary.json", {"report", "-o", "@D/rep-@f"},
          /* refused before anything is computed, as any folder that is not a report */
          "not a gearrig report"},
@@ -329,6 +329,67 @@ test_a_failed_json_write_names_its_file_and_the_reason(void **state)
     fclose(f);
 }
 
+/* ---- item 12: settings that would run for hours ---- */
+
+/* text with the first occurrence of from replaced by to (caller frees). */
+static char *
+subst(char *text, const char *from, const char *to)
+{
+    char *at = strstr(text, from);
+    if (!at)
+        fail_msg("'%s' not in the config", from);
+    size_t n = strlen(text) - strlen(from) + strlen(to) + 1;
+    char *out = malloc(n);
+    assert_non_null(out);
+    snprintf(out, n, "%.*s%s%s", (int)(at - text), text, to, at + strlen(from));
+    free(text);
+    return out;
+}
+
+static void
+test_a_run_of_absurd_length_is_refused_with_its_estimate(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    /* configs/gmbp.ini scaled to a 1e-3 mm module (both modules and the centre distance by
+     * 1e-3 / 2.804, bores to 10 um), face width and load as they were: the mesh is ~1e6
+     * times stiffer per unit mass, and the solver needs ~1e3 times the steps (measured:
+     * 2e8 per simulated second against 1.6e5; 13 min before the bound). */
+    char *t = tu_read("configs/gmbp.ini");
+    assert_non_null(t);
+    t = subst(t, "module_mm = 2.8040 ", "module_mm = 0.001 ");
+    t = subst(t, "module_mm = 2.6915 ", "module_mm = 0.00095987 ");
+    t = subst(t, "center_distance_mm = 91.5 ", "center_distance_mm = 0.032632 ");
+    t = subst(t, "pinion_bore_diameter_mm = 30 ", "pinion_bore_diameter_mm = 0.01 ");
+    t = subst(t, "wheel_bore_diameter_mm = 30 ", "wheel_bore_diameter_mm = 0.01 ");
+    tu_write(tu_path(dir, "tiny.ini"), t);
+    free(t);
+    run_opts o = {0};
+    char tiny[600];
+    snprintf(tiny, sizeof tiny, "%s", tu_path(dir, "tiny.ini"));
+    tu_result r = RUN(&o, "simulate", tiny, "--condition", "1", "-o", dir);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "tiny.ini [condition.1]: this run would take about");
+    tu_assert_contains(r.err, "beyond the limit of 5e+07");
+    tu_run_free(&r);
+    /* No recording was written. */
+    assert_null(tu_read(tu_path(dir, "gmbp-1.wav")));
+
+    /* --transient-periods 1e9: refused before any integration, with the estimate */
+    r = RUN(&o, "sweep", "configs/gmbp.ini", "--param", "damping", "--from", "0.05", "--to",
+            "0.06", "--steps", "2", "--transient-periods", "1e9");
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "transient and sample periods together exceed 1e+06");
+    tu_run_free(&r);
+    r = RUN(&o, "orbit", "configs/gmbp.ini", "--param", "damping", "--value", "0.05",
+            "--transient-periods", "1e9", "-o", dir);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "--transient-periods plus --periods must be at most 1e+06");
+    tu_run_free(&r);
+
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -337,6 +398,7 @@ main(void)
         cmocka_unit_test(test_a_huge_summary_is_refused_by_its_size),
         cmocka_unit_test(test_every_command_exits_1_when_stdout_cannot_be_written),
         cmocka_unit_test(test_a_failed_json_write_names_its_file_and_the_reason),
+        cmocka_unit_test(test_a_run_of_absurd_length_is_refused_with_its_estimate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -141,7 +141,15 @@ typedef struct {
     double period;  /* T used */
 } gr_poincare;
 
-/* Fill in the defaults of zero fields and check the ranges (GR_EINVAL names the field). */
+/* The most periods one point may integrate, transient and samples together: the gear model
+ * runs about 600 mesh periods per CPU second on the 2026 test machine (20,000 periods of
+ * `gearrig sweep` took 32 s), so 1e6 is about half an hour per point, three orders of
+ * magnitude beyond the defaults (300 + 100); more is refused rather than left running for
+ * days (`--transient-periods 1e9`). */
+#define GR_POINCARE_MAX_PERIODS 1000000L
+
+/* Fill in the defaults of zero fields and check the ranges (GR_EINVAL names the field;
+ * transient + sample periods at most GR_POINCARE_MAX_PERIODS). */
 int gr_poincare_cfg_check(gr_poincare_cfg *cfg);
 
 /* From the flow's current state, at a time t0 + j T: the transient, then the samples

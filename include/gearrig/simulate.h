@@ -35,7 +35,23 @@ typedef struct {
     double diverge_m;        /* a displacement farther than this plus ten times the largest
                                 static one from the static equilibrium means the response
                                 diverges (stopped with GR_ESOLVER) [m]; 0: no check */
+    /* Work bound: after the first GR_SIM_PROBE_MESH_PERIODS mesh periods, the solver steps
+     * per simulated second so far times record_s estimate the steps the record alone needs
+     * (the transient comes on top, up to max_settle_s); beyond max_steps_estimate the run
+     * stops with GR_EINVAL giving the estimate. 0: no bound. */
+    double max_steps_estimate;
+    /* Called, when set, after each stretch of integration with the simulated time reached
+     * and the longest it can take (max_settle_s + record_s) [s], for a progress display. */
+    void (*progress)(void *ctx, double t_s, double t_max_s);
+    void *progress_ctx;
 } gr_sim_cfg;
+
+/* The default max_steps_estimate: 150 times the shipped CL-100 runs, which take about
+ * 320,000 steps each (2 s recorded; about 1 s on this machine), so about 3 minutes of
+ * solver time at their rate. A 1e-3 mm module needs about 500 times their steps (measured,
+ * 13 min): such a run is refused at once, with its estimate, unless the caller lifts it. */
+#define GR_SIM_MAX_STEPS_ESTIMATE 5e7
+#define GR_SIM_PROBE_MESH_PERIODS 2
 
 /* gr_sim_cfg_from_gearset's diverge_m, in whole depths of the taller tooth: no vibration of
  * a pair in mesh moves its journals this far. */

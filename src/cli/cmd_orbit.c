@@ -341,6 +341,10 @@ cmd_orbit(int argc, char **argv)
     if (o.periods * o.per > 10000000L)
         return cli_usage_error("orbit", "--periods times --per-period must be at most 1e7 "
                                "samples: '%ld'", o.per);
+    if ((double)o.transient + (double)o.periods > (double)GR_POINCARE_MAX_PERIODS)
+        return cli_usage_error("orbit", "--transient-periods plus --periods must be at most "
+                               "%.0e (about half an hour of the gear model here; poincare.h): "
+                               "'%ld'", (double)GR_POINCARE_MAX_PERIODS, o.transient);
     gr_gearsys_param which;
     if (gr_gearsys_param_parse(o.param, &which) != GR_OK)
         return cli_usage_error("orbit", "%s", gr_errmsg());

@@ -207,6 +207,16 @@ gr_poincare_cfg_check(gr_poincare_cfg *cfg)
     if (cfg->sample_periods < 2L * cfg->period_max)
         return gr_error(GR_EINVAL, "sample periods must be at least twice the longest period "
                         "looked for (%d): '%ld'", cfg->period_max, cfg->sample_periods);
+    if (cfg->transient_periods > GR_POINCARE_MAX_PERIODS - cfg->sample_periods
+        || cfg->sample_periods > GR_POINCARE_MAX_PERIODS)
+        return gr_error(GR_EINVAL, "transient and sample periods together exceed %.0e per point "
+                        "(the gear model integrates about 600 periods per second here: %.0e "
+                        "periods would take about %.2g hours per point): '%ld + %ld'",
+                        (double)GR_POINCARE_MAX_PERIODS,
+                        (double)cfg->transient_periods + (double)cfg->sample_periods,
+                        ((double)cfg->transient_periods + (double)cfg->sample_periods) / 600.0
+                            / 3600.0,
+                        cfg->transient_periods, cfg->sample_periods);
     if (!(cfg->period_rtol > 0.0 && cfg->period_rtol < 1.0))
         return gr_error(GR_EINVAL, "period tolerance out of range (0, 1): '%g'",
                         cfg->period_rtol);

@@ -20,6 +20,7 @@
 #include "gearrig/units.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,6 +42,7 @@ typedef struct {
     double t_mesh;
     long backlash_roots, bearing_roots;
     double t_limit;             /* the next switch, in the integrator's time */
+    bool probed;                /* the work bound of gr_sim_cfg has been checked */
 } run;
 
 /* The right-hand side seen from the left of the next switch: a step that ends exactly on
@@ -184,11 +186,36 @@ gr_sim_cfg_from_gearset(const gr_gearset *gs)
         .record_s = s->record_s,
         .settle_tol = s->settle_tol,
         .max_settle_s = s->max_settle_s,
+        .max_steps_estimate = GR_SIM_MAX_STEPS_ESTIMATE,
         .diverge_m = GR_SIM_DIVERGE_DEPTHS
                      * fmax(gs->geom.pinion.tip_radius_m - gs->geom.pinion.root_radius_m,
                             gs->geom.wheel.tip_radius_m - gs->geom.wheel.root_radius_m),
     };
     return c;
+}
+
+/* The work bound of gr_sim_cfg, checked once the probe span has passed (in the transient or
+ * early in the record, whichever holds it), and the progress call. */
+static int
+check_work(run *r, double t_max_s)
+{
+    const gr_sim_cfg *c = r->cfg;
+    if (c->progress)
+        c->progress(c->progress_ctx, r->t, t_max_s);
+    if (r->probed || c->max_steps_estimate <= 0.0 || r->t < GR_SIM_PROBE_MESH_PERIODS * r->t_mesh)
+        return GR_OK;
+    r->probed = true;
+    gr_ode_stats st;
+    gr_ode_get_stats(r->ode, &st);
+    double per_s = (double)st.steps / r->t;
+    double est = per_s * c->record_s;
+    if (est > c->max_steps_estimate)
+        return gr_error(GR_EINVAL, "this run would take about %.2g solver steps for its %g s "
+                        "record alone (%.3g per simulated second over the first %d mesh periods, "
+                        "against about 1.6e5 for the CL-100 configs), beyond the limit of %.2g: "
+                        "'%s'", est, c->record_s, per_s, GR_SIM_PROBE_MESH_PERIODS,
+                        c->max_steps_estimate, "solver steps");
+    return GR_OK;
 }
 
 /* Run response periods until one changes the state by less than tol times its range. */
@@ -207,6 +234,8 @@ settle(run *r, gr_sim_result *out)
         double t_end = r->t + period;
         for (int k = 1; k <= 32; k++) {
             int rc = advance_to(r, k == 32 ? t_end : r->t + (t_end - r->t) / (33 - k));
+            if (rc == GR_OK)
+                rc = check_work(r, r->cfg->max_settle_s + r->cfg->record_s);
             if (rc != GR_OK)
                 return rc;
             for (int i = 0; i < GR_DYN_NSTATE; i++) {
@@ -340,6 +369,8 @@ record(run *r, gr_sim_result *out)
         else
             memcpy(r->y, ybuf, sizeof ybuf);
         r->t = tr / r->wn;
+        if (rc == GR_OK)
+            rc = check_work(r, t_end); /* the work bound, if the transient was too short */
         if (rc != GR_OK && check_divergence(r) != GR_OK)
             return GR_ESOLVER; /* the failure is the divergence's doing: say that */
         if (rc != GR_OK)
