@@ -20,6 +20,7 @@
 #include "gearrig/claims.h"
 #include "gearrig/error.h"
 #include "gearrig/gearset.h"
+#include "gearrig/json.h"
 #include "gearrig/recording.h"
 
 #include "fuzz/fuzz_journal.h"
@@ -96,6 +97,30 @@ test_fuzz_seeds_of_gear_configs_and_claims_load(void **state)
     static gr_claims cl;
     assert_int_equal(gr_claims_load(CORPUS "claims/claims.ini", &cl), GR_OK);
     assert_true(cl.n > 0);
+}
+
+/* fuzz_summary.c's seed reaches every claim of configs/claims.ini: each gets a verdict
+ * (holds or fails), none "missing", so the fuzzer starts inside the metrics, not in the
+ * refusals. The verdicts themselves are not the point (the seed's numbers are made up). */
+static void
+test_fuzz_seed_summary_gives_every_claim_a_verdict(void **state)
+{
+    (void)state;
+    static gr_claims cl;
+    assert_int_equal(gr_claims_load("configs/claims.ini", &cl), GR_OK);
+    char *text = tu_read(CORPUS "summary/summary.json");
+    assert_non_null(text);
+    gr_json *doc = NULL;
+    assert_int_equal(gr_json_parse_named(text, "seed", &doc), GR_OK);
+    static gr_claim_result r[GR_MAX_CLAIMS * 32];
+    size_t n = gr_claims_evaluate(&cl, doc, r, GR_MAX_CLAIMS * 32);
+    assert_true(n >= cl.n);
+    for (size_t i = 0; i < n; i++)
+        if (r[i].verdict < 0)
+            fail_msg("claim %s (%s, %s): data missing in the seed", r[i].claim->id,
+                     gr_claim_source_name(r[i].source), r[i].setup);
+    gr_json_free(doc);
+    free(text);
 }
 
 /* The two sidecars fuzz_text.c writes: the rate from a time column, else fs_hz = 100. */
@@ -282,6 +307,7 @@ main(void)
         cmocka_unit_test(test_fuzz_seed_wav_reaches_the_spectrum_and_reads_its_tone),
         cmocka_unit_test(test_fuzz_seed_flac_reaches_the_spectrum_and_reads_its_tone),
         cmocka_unit_test(test_fuzz_seeds_of_gear_configs_and_claims_load),
+        cmocka_unit_test(test_fuzz_seed_summary_gives_every_claim_a_verdict),
         cmocka_unit_test(test_fuzz_seeds_of_text_recordings_open),
         cmocka_unit_test(test_fuzz_seeds_of_sidecars_open),
         cmocka_unit_test(test_fuzz_seeds_of_text_spectra_reach_the_spectrum),

@@ -329,6 +329,106 @@ test_a_failed_json_write_names_its_file_and_the_reason(void **state)
     fclose(f);
 }
 
+/* ---- item 11: names and messages ---- */
+
+static void
+test_names_that_are_not_text_give_valid_json_and_a_harmless_terminal(void **state)
+{
+    (void)state;
+    /* JSON: bytes that are not UTF-8 (Latin-1 "Messung-\xe4") become U+FFFD; valid UTF-8
+     * ("\xc3\xa4", a-umlaut) is kept; an overlong "/" (c0 af) and a surrogate (ed a0 80)
+     * are refused as RFC 3629 says */
+    gr_json *doc = gr_json_object();
+    gr_json_add_string(doc, "a", "Messung-\xe4.wav");
+    gr_json_add_string(doc, "b", "Messung-\xc3\xa4.wav");
+    gr_json_add_string(doc, "c", "\xc0\xaf|\xed\xa0\x80");
+    char *dir = tu_tempdir();
+    FILE *f = fopen(tu_path(dir, "d.json"), "w");
+    assert_non_null(f);
+    assert_int_equal(gr_json_write(doc, f), GR_OK);
+    fclose(f);
+    gr_json_free(doc);
+    char *text = tu_read(tu_path(dir, "d.json"));
+    tu_assert_contains(text, "\"Messung-\xef\xbf\xbd.wav\"");
+    tu_assert_contains(text, "\"Messung-\xc3\xa4.wav\"");
+    tu_assert_contains(text, "\"\xef\xbf\xbd\xef\xbf\xbd|\xef\xbf\xbd\xef\xbf\xbd\xef\xbf\xbd\"");
+    gr_json *back = gr_json_parse(text);
+    assert_non_null(back); /* cJSON itself reads it back */
+    gr_json_free(back);
+    free(text);
+
+    /* the terminal: a config named with ESC [ 2 J (clear the screen) and a bell */
+    char name[600];
+    snprintf(name, sizeof name, "%s/x\033[2J\a.ini", dir);
+    run_opts o = {0};
+    tu_result r = RUN(&o, "geometry", name);
+    assert_int_equal(r.status, 1);
+    assert_null(strchr(r.err, '\033'));
+    assert_null(strchr(r.err, '\a'));
+    tu_assert_contains(r.err, "x\\x1b[2J\\x07.ini'");
+    tu_run_free(&r);
+    tu_rmdir(dir);
+}
+
+static void
+test_a_long_path_keeps_the_reason_in_the_message(void **state)
+{
+    (void)state;
+    /* A path of 3000 bytes (well within PATH_MAX), twice in one message: the message
+     * buffer holds 1024, and the reason sits between the two. */
+    char path[3100] = "/nonexistent";
+    while (strlen(path) < 3000)
+        strcat(path, "/aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa");
+    strcat(path, "/last-name.ini");
+    gr_error(GR_EIO, "%s:%d: cannot open config (No such file or directory): '%s'", path, 3,
+             path);
+    const char *m = gr_errmsg();
+    assert_true(strlen(m) < 1024);
+    tu_assert_contains(m, ":3: cannot open config (No such file or directory): '");
+    tu_assert_contains(m, "/last-name.ini'"); /* the end of each path survives */
+    assert_true(strncmp(m, "/nonexistent/aaaa", 17) == 0); /* and its start */
+    /* and through the program */
+    run_opts o = {0};
+    tu_result r = RUN(&o, "geometry", path);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "cannot open config (");
+    tu_assert_contains(r.err, "last-name.ini'");
+    tu_run_free(&r);
+}
+
+static void
+test_a_sidecar_pointing_at_a_system_file_does_not_echo_its_lines(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    /* a "secret" that is no config: its first line must not reach the message */
+    tu_write(tu_path(dir, "shadow"), "root:$6$secrethash:19000:0:99999:7:::\n");
+    char *root = abs_path(".");
+    char wav[PATH_MAX + 32], secret[600];
+    snprintf(wav, sizeof wav, "%s/rigdata/gmbp-1.wav", root);
+    snprintf(secret, sizeof secret, "%s", tu_path(dir, "shadow"));
+    write_sidecar(dir, "s.ini", wav, secret);
+    run_opts o = {0};
+    char side[600];
+    snprintf(side, sizeof side, "%s", tu_path(dir, "s.ini"));
+    tu_result r = RUN(&o, "analyze", side);
+    assert_int_equal(r.status, 1);
+    /* inih reads ':' as '=': "key before any [section]: 'root'", the key but not the hash */
+    assert_null(strstr(r.err, "secrethash"));
+    tu_run_free(&r);
+    /* a line without a delimiter (an authorized_keys line) is a syntax error, and the line
+     * is not quoted from a file that is not named *.ini */
+    tu_write(tu_path(dir, "shadow"), "ssh-ed25519 AAAAsecretkey user@host\n");
+    r = RUN(&o, "analyze", side);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "syntax error");
+    tu_assert_contains(r.err, "the line is not shown");
+    assert_null(strstr(r.err, "AAAAsecretkey"));
+    tu_run_free(&r);
+    free(root);
+    tu_rmdir(dir);
+}
+
 /* ---- item 12: settings that would run for hours ---- */
 
 /* text with the first occurrence of from replaced by to (caller frees). */
@@ -399,6 +499,9 @@ main(void)
         cmocka_unit_test(test_every_command_exits_1_when_stdout_cannot_be_written),
         cmocka_unit_test(test_a_failed_json_write_names_its_file_and_the_reason),
         cmocka_unit_test(test_a_run_of_absurd_length_is_refused_with_its_estimate),
+        cmocka_unit_test(test_names_that_are_not_text_give_valid_json_and_a_harmless_terminal),
+        cmocka_unit_test(test_a_long_path_keeps_the_reason_in_the_message),
+        cmocka_unit_test(test_a_sidecar_pointing_at_a_system_file_does_not_echo_its_lines),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -13,6 +13,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 typedef struct gr_json gr_json;
@@ -27,7 +28,12 @@ gr_json *gr_json_add_object(gr_json *parent, const char *key);
 gr_json *gr_json_add_array(gr_json *parent, const char *key);
 int gr_json_add_number(gr_json *parent, const char *key, double v);
 int gr_json_add_int(gr_json *parent, const char *key, long v);
-int gr_json_add_string(gr_json *parent, const char *key, const char *s); /* NULL: null */
+/* s as a JSON string (NULL: null); bytes that are not UTF-8 become U+FFFD, so that a file
+ * name in another encoding still gives a valid document. */
+int gr_json_add_string(gr_json *parent, const char *key, const char *s);
+/* The length (1-4) of the valid UTF-8 sequence (RFC 3629) at s, its code point in *cp (may
+ * be NULL); 0 when s does not start one (s[0] == '\0' gives 1, code point 0). */
+size_t gr_utf8_char(const char *s, uint32_t *cp);
 int gr_json_add_bool(gr_json *parent, const char *key, bool b);
 int gr_json_add_null(gr_json *parent, const char *key);
 /* An array of n numbers under key. */

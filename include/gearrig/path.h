@@ -30,9 +30,9 @@ char *gr_path_resolve_new(const char *path);
 int gr_file_open_fd(const char *path, const char *what);
 FILE *gr_file_open(const char *path, const char *what);
 
-/* The largest file gr_file_read() reads: a report's summary.json is about 100 KB and its
- * largest figure well under 1 MB, so 64 MiB is far beyond anything gearrig writes, and a
- * bound on what a wrong file (a sparse one, a huge log) can make it allocate. */
+/* The largest file gr_file_read() reads: a bound chosen far above the summaries and figures
+ * gearrig writes (text and PNGs of a few setups per session; not a measured maximum), and
+ * on what a wrong file (a sparse one, a huge log) can make it allocate. */
 #define GR_FILE_READ_MAX (64 << 20)
 
 /* The whole of path in *data (NUL-terminated, the caller frees it) and its length in *len

@@ -162,6 +162,17 @@ closest_name(const gr_config *c, const char *section, const char *key)
     return best && best_d > 0 && best_d <= 2 && best_d < len ? best : NULL;
 }
 
+/* Whether a message may quote the file's lines. A config, sidecar, session or claims file
+ * is named *.ini; any other file reached through a sidecar's `gear =` or a session's line
+ * may be no config at all (/etc/shadow), and its lines are nobody's business on a terminal
+ * or in a CI log. stdin is the user's own. */
+static bool
+may_quote(const char *path)
+{
+    size_t n = strlen(path);
+    return strcmp(path, "<stdin>") == 0 || (n >= 4 && strcmp(path + n - 4, ".ini") == 0);
+}
+
 /* Record the first error; later ones are usually its consequences. */
 static int
 fail(load_ctx *x, int code, int line, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
@@ -455,8 +466,12 @@ reader(char *str, int num, void *stream)
     if (ch != '\n' && ch != EOF && n == num - 1) {
         int next = getc(x->f);
         if (next != EOF && next != '\n') {
-            fail(x, GR_EFORMAT, x->line, "line longer than %d characters: '%.20s...'", num - 2,
-                 str);
+            if (may_quote(x->c->path))
+                fail(x, GR_EFORMAT, x->line, "line longer than %d characters: '%.20s...'",
+                     num - 2, str);
+            else
+                fail(x, GR_EFORMAT, x->line, "line longer than %d characters (not shown: the "
+                     "file is not named *.ini): '%s'", num - 2, x->c->path);
             return NULL;
         }
     }
@@ -529,9 +544,15 @@ gr_config_load(const char *path, const gr_key_spec *schema, size_t nkeys)
     if (rc > 0 && (x.err == GR_OK || rc < x.err_line)) {
         x.err = GR_OK;
         char text[84];
-        line_text(path, rc, text, sizeof text);
-        fail(&x, GR_EFORMAT, rc, "syntax error, expected '[section]' or 'key = value': '%s'",
-             text);
+        if (may_quote(c->path)) {
+            line_text(path, rc, text, sizeof text);
+            fail(&x, GR_EFORMAT, rc, "syntax error, expected '[section]' or 'key = value': '%s'",
+                 text);
+        } else {
+            fail(&x, GR_EFORMAT, rc, "syntax error, expected '[section]' or 'key = value' (the "
+                 "line is not shown: the file is not named *.ini, so it may be no config at "
+                 "all): '%s'", path);
+        }
     }
     if (x.err == GR_OK)
         check_required(&x);

@@ -125,10 +125,78 @@ gr_json_add_int(gr_json *parent, const char *key, long v)
     return attach(parent, key, cJSON_CreateNumber((double)v)) ? GR_OK : GR_ENOMEM;
 }
 
+size_t
+gr_utf8_char(const char *str, uint32_t *cp)
+{
+    const unsigned char *s = (const unsigned char *)str;
+    uint32_t c;
+    size_t n;
+    if (s[0] < 0x80) {
+        c = s[0];
+        n = 1;
+    } else if (s[0] >= 0xc2 && s[0] <= 0xdf) {
+        c = s[0] & 0x1fu;
+        n = 2;
+    } else if (s[0] >= 0xe0 && s[0] <= 0xef) {
+        c = s[0] & 0x0fu;
+        n = 3;
+    } else if (s[0] >= 0xf0 && s[0] <= 0xf4) {
+        c = s[0] & 0x07u;
+        n = 4;
+    } else {
+        return 0; /* a continuation byte, or 0xc0, 0xc1, 0xf5..0xff (RFC 3629) */
+    }
+    for (size_t i = 1; i < n; i++) {
+        if ((s[i] & 0xc0) != 0x80)
+            return 0; /* the NUL ends a sequence too, so no read passes the string's end */
+        c = c << 6 | (s[i] & 0x3fu);
+    }
+    /* overlong forms, UTF-16 surrogates and code points beyond U+10FFFF */
+    if ((n == 3 && c < 0x800) || (n == 4 && (c < 0x10000 || c > 0x10ffff))
+        || (c >= 0xd800 && c <= 0xdfff))
+        return 0;
+    if (cp)
+        *cp = c;
+    return n;
+}
+
+/* JSON text is UTF-8 (RFC 8259), and cJSON copies bytes as they are: a file name that is not
+ * UTF-8 (Latin-1 from an old rig PC) would make the whole document invalid. Each byte that
+ * does not begin a valid sequence becomes U+FFFD, the replacement character, as a decoder
+ * would show it; valid text is kept byte for byte. */
 int
 gr_json_add_string(gr_json *parent, const char *key, const char *s)
 {
-    cJSON *item = s ? cJSON_CreateString(s) : cJSON_CreateNull();
+    char *fixed = NULL;
+    size_t bad = 0, len = s ? strlen(s) : 0;
+    for (size_t i = 0; i < len;) {
+        size_t k = gr_utf8_char(s + i, NULL);
+        bad += k == 0;
+        i += k ? k : 1;
+    }
+    if (bad) {
+        fixed = gr_malloc(len + 2 * bad + 1); /* each bad byte: 3 bytes for 1 */
+        if (!fixed) {
+            json_failed = true;
+            return GR_ENOMEM;
+        }
+        size_t o = 0;
+        for (size_t i = 0; i < len;) {
+            size_t k = gr_utf8_char(s + i, NULL);
+            if (k) {
+                memcpy(fixed + o, s + i, k);
+                o += k;
+                i += k;
+            } else {
+                memcpy(fixed + o, "\xef\xbf\xbd", 3);
+                o += 3;
+                i++;
+            }
+        }
+        fixed[o] = '\0';
+    }
+    cJSON *item = s ? cJSON_CreateString(fixed ? fixed : s) : cJSON_CreateNull();
+    free(fixed);
     return attach(parent, key, item) ? GR_OK : GR_ENOMEM;
 }
 

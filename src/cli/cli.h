@@ -29,6 +29,9 @@ int cmd_design(int argc, char **argv);
 
 /* Print gr_errmsg() as a runtime error and return CLI_EXIT_FAIL. */
 int cli_fail(void);
+/* prefix and msg and a newline on stderr, control characters and bytes that are not UTF-8
+ * in msg shown as \xHH (cli_fail prints through it). */
+void cli_print_message(const char *prefix, const char *msg);
 
 /* Print a usage error for subcommand cmd (printf-style) and a hint to stderr; returns
  * CLI_EXIT_USAGE. */

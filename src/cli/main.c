@@ -9,11 +9,13 @@
 #include "gearrig/cleanup.h"
 #include "gearrig/datadir.h"
 #include "gearrig/error.h"
+#include "gearrig/json.h"
 #include "gearrig/numeric.h"
 #include "gearrig/outfile.h"
 
 #include <errno.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -41,10 +43,31 @@ static const subcommand subcommands[] = {
     {"analyze", cmd_analyze, "spectra and mesh harmonics of a recording (Hann, 4096 Hz)"},
 };
 
+void
+cli_print_message(const char *prefix, const char *msg)
+{
+    /* A file name may hold escape sequences (ESC [ 2 J clears the screen) or bytes in no
+     * encoding: those reach the terminal as \xHH, as coreutils' quoting shows them, so that
+     * a message shows what the name is instead of doing what it says. Printable UTF-8 stays. */
+    fputs(prefix, stderr);
+    for (size_t i = 0; msg[i];) {
+        uint32_t cp = 0;
+        size_t k = gr_utf8_char(msg + i, &cp);
+        if (k && cp >= 0x20 && cp != 0x7f && !(cp >= 0x80 && cp <= 0x9f)) {
+            fwrite(msg + i, 1, k, stderr);
+            i += k;
+        } else {
+            fprintf(stderr, "\\x%02x", (unsigned char)msg[i]);
+            i++;
+        }
+    }
+    fputc('\n', stderr);
+}
+
 int
 cli_fail(void)
 {
-    fprintf(stderr, "gearrig: %s\n", gr_errmsg());
+    cli_print_message("gearrig: ", gr_errmsg());
     return CLI_EXIT_FAIL;
 }
 
