@@ -141,7 +141,15 @@ typedef struct {
     double period;  /* T used */
 } gr_poincare;
 
-/* Fill in the defaults of zero fields and check the ranges (GR_EINVAL names the field). */
+/* The most periods one point may integrate, transient and samples together: the gear model
+ * runs about 600 mesh periods per CPU second on the 2026 test machine (20,000 periods of
+ * `gearrig sweep` took 32 s), so 1e6 is about half an hour per point, three orders of
+ * magnitude beyond the defaults (300 + 100); more is refused rather than left running for
+ * days (`--transient-periods 1e9`). */
+#define GR_POINCARE_MAX_PERIODS 1000000L
+
+/* Fill in the defaults of zero fields and check the ranges (GR_EINVAL names the field;
+ * transient + sample periods at most GR_POINCARE_MAX_PERIODS). */
 int gr_poincare_cfg_check(gr_poincare_cfg *cfg);
 
 /* From the flow's current state, at a time t0 + j T: the transient, then the samples
@@ -177,5 +185,13 @@ void gr_poincare_free(gr_poincare *p);
  * nearest sample pairs over one period exceeds nu_chaos, else quasi-periodic. */
 int gr_classify(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *cfg,
                 double lambda_per_period, double lambda_se_per_period, gr_class *out);
+
+/* The nearest-neighbour stretching rate of rule (4) [1/period]: for each sample k < count - 1,
+ * its nearest sample j < count - 1 (j != k, the smallest j among equal distances) among
+ * those farther than 1 in the scaled distance sqrt(sum_i ((y_k,i - y_j,i) / tol_i)^2), and
+ * the mean of log(|y_k+1 - y_j+1| / |y_k - y_j|) over the pairs whose later distance is
+ * positive; NaN when none is. tol: n positive scales. O(count log count) for the sets a
+ * section holds (a k-d tree; poincare.c). */
+double gr_neighbour_stretching(const gr_poincare *p, const double *tol);
 
 #endif

@@ -9,10 +9,13 @@
 #include "gearrig/cleanup.h"
 #include "gearrig/datadir.h"
 #include "gearrig/error.h"
+#include "gearrig/json.h"
 #include "gearrig/numeric.h"
 #include "gearrig/outfile.h"
 
+#include <errno.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -41,10 +44,31 @@ static const subcommand subcommands[] = {
     {"sidecar", cmd_sidecar, "a sidecar skeleton from a recording's header (TDMS, UFF, MAT, CSV...)"},
 };
 
+void
+cli_print_message(const char *prefix, const char *msg)
+{
+    /* A file name may hold escape sequences (ESC [ 2 J clears the screen) or bytes in no
+     * encoding: those reach the terminal as \xHH, as coreutils' quoting shows them, so that
+     * a message shows what the name is instead of doing what it says. Printable UTF-8 stays. */
+    fputs(prefix, stderr);
+    for (size_t i = 0; msg[i];) {
+        uint32_t cp = 0;
+        size_t k = gr_utf8_char(msg + i, &cp);
+        if (k && cp >= 0x20 && cp != 0x7f && !(cp >= 0x80 && cp <= 0x9f)) {
+            fwrite(msg + i, 1, k, stderr);
+            i += k;
+        } else {
+            fprintf(stderr, "\\x%02x", (unsigned char)msg[i]);
+            i++;
+        }
+    }
+    fputc('\n', stderr);
+}
+
 int
 cli_fail(void)
 {
-    fprintf(stderr, "gearrig: %s\n", gr_errmsg());
+    cli_print_message("gearrig: ", gr_errmsg());
     return CLI_EXIT_FAIL;
 }
 
@@ -70,7 +94,24 @@ cli_version(void)
 int
 cli_flush_stdout(void)
 {
-    return fflush(stdout) == EOF ? gr_error(GR_EIO, "cannot write: '%s'", "stdout") : GR_OK;
+    /* A write that failed earlier (the error flag) counts even when this flush has nothing
+     * left to write; its errno is gone by then, and EIO stands for it. */
+    errno = 0;
+    if (fflush(stdout) != EOF && !ferror(stdout))
+        return GR_OK;
+    return gr_error(GR_EIO, "cannot write (%s): '%s'", strerror(errno ? errno : EIO), "stdout");
+}
+
+/* Whatever a command printed must have reached stdout: a command that succeeded but whose
+ * output was lost (a full disk, /dev/full, a closed pipe) exits 1, as coreutils' close_stdout
+ * does. Checked once here, so that no command (nor --help) can forget it. A command that
+ * failed already said why, and keeps its status. */
+static int
+finish(int status)
+{
+    if (status == CLI_EXIT_OK && cli_flush_stdout() != GR_OK)
+        return cli_fail();
+    return status;
 }
 
 static int
@@ -104,12 +145,12 @@ main(int argc, char **argv)
         return usage(CLI_EXIT_USAGE);
     const char *cmd = argv[1];
     if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0)
-        return usage(CLI_EXIT_OK);
+        return finish(usage(CLI_EXIT_OK));
     if (strcmp(cmd, "--version") == 0)
-        return cli_version();
+        return finish(cli_version());
     for (size_t i = 0; i < sizeof subcommands / sizeof subcommands[0]; i++)
         if (strcmp(cmd, subcommands[i].name) == 0)
-            return subcommands[i].run(argc - 1, argv + 1);
+            return finish(subcommands[i].run(argc - 1, argv + 1));
     if (cmd[0] == '-')
         fprintf(stderr, "gearrig: unknown option: '%s'\nTry 'gearrig --help'.\n", cmd);
     else

@@ -40,6 +40,7 @@
 
 #include "gearrig/alloc.h"
 #include "gearrig/error.h"
+#include "gearrig/path.h"
 #include "gearrig/recording.h"
 
 #include <ctype.h>
@@ -925,8 +926,9 @@ gr_text_source_open(const char *path, const gr_source_opts *o)
     t->base.read = text_read;
     t->base.close = text_close;
     struct stat fst;
-    if (!(t->f = fopen(path, "rb")) || fstat(fileno(t->f), &fst) != 0) {
-        gr_error(GR_EIO, "cannot open recording (%s): '%s'", strerror(errno), path);
+    if (!(t->f = gr_file_open(path, "recording")) || fstat(fileno(t->f), &fst) != 0) {
+        if (t->f)
+            gr_error(GR_EIO, "cannot open recording (%s): '%s'", strerror(errno), path);
         text_close(&t->base);
         return NULL;
     }
