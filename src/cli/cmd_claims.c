@@ -96,7 +96,7 @@ cmd_claims(int argc, char **argv)
     size_t n = rc == GR_OK ? gr_claims_evaluate(c, doc, r, GR_MAX_CLAIMS * 32) : 0;
     size_t differ = 0;
     for (size_t i = 0; i < n; i++)
-        differ += r[i].verdict != r[i].expect;
+        differ += gr_claim_result_differs(&r[i]) != 0;
     if (rc == GR_OK && json) {
         gr_json *root = gr_json_object();
         gr_claims_json(gr_json_add_array(root, "claims"), r, n);
@@ -105,10 +105,10 @@ cmd_claims(int argc, char **argv)
         gr_json_free(root);
     } else if (rc == GR_OK) {
         for (size_t i = 0; i < n; i++) {
-            printf("%-3s %-10s %-12s %-8s (expected %-7s) %s", r[i].claim->id,
+            printf("%-3s %-10s %-12s %-9s (expected %-9s) %s", r[i].claim->id,
                    gr_claim_source_name(r[i].source), r[i].setup,
                    gr_claim_verdict_name(r[i].verdict), gr_claim_verdict_name(r[i].expect),
-                   r[i].verdict == r[i].expect ? "" : "DIFFERS ");
+                   gr_claim_result_differs(&r[i]) ? "DIFFERS " : "");
             for (size_t k = 0; k < r[i].nvalues; k++)
                 printf("%s%s %.4g", k ? ", " : "", r[i].value_names[k], r[i].values[k]);
             printf("\n");
@@ -120,6 +120,7 @@ cmd_claims(int argc, char **argv)
     }
     gr_json_free(doc);
     free(text);
+    gr_claim_results_free(r, n);
     free(c);
     free(r);
     if (rc != GR_OK)

@@ -12,9 +12,11 @@
 #include "gearrig/error.h"
 #include "gearrig/path.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define REQ GR_KEY_REQUIRED
@@ -34,10 +36,12 @@ static const gr_key_spec schema[] = {
     {"claim.*", "direction", GR_KEY_CHOICE, 0, 0, 0, "x|y|z", "the channel's direction"},
     {"claim.*", "threshold", GR_KEY_REAL, 0, 0, 1, NULL,
      "mesh_lines_share: the least share of the band's energy in 1x and 2x"},
-    {"claim.*", "expect_simulation", GR_KEY_CHOICE, 0, 0, 0, "holds|fails",
+    {"claim.*", "expect_simulation", GR_KEY_CHOICE, 0, 0, 0, "holds|fails|undecided|depends",
      "the verdict expected on the simulation (absent: not checked there)"},
-    {"claim.*", "expect_test", GR_KEY_CHOICE, 0, 0, 0, "holds|fails",
+    {"claim.*", "expect_test", GR_KEY_CHOICE, 0, 0, 0, "holds|fails|undecided|depends",
      "the verdict expected on the test recordings (absent: not checked there)"},
+    {"claim.*", "vary", GR_KEY_TEXT, 0, 0, 0, NULL,
+     "NAME v1 v2 ...: judge the claim at each value of the assumption NAME (claims.h)"},
     {"claim.*", "note", GR_KEY_TEXT, REQ, 0, 0, NULL, "why the expectation is what it is"},
 };
 
@@ -54,15 +58,67 @@ gr_claim_source_name(int s)
 const char *
 gr_claim_verdict_name(int v)
 {
-    return v == 1 ? "holds" : v == 0 ? "fails" : "missing";
+    switch (v) {
+    case GR_VERDICT_HOLDS: return "holds";
+    case GR_VERDICT_FAILS: return "fails";
+    case GR_VERDICT_UNDECIDED: return "undecided";
+    case GR_VERDICT_DEPENDS: return "depends";
+    case GR_VERDICT_NONE: return "unchecked";
+    default: return "missing";
+    }
 }
 
+/* The choice index of expect_* (holds|fails|undecided|depends) as a verdict. */
+static int
+expect_verdict(int choice)
+{
+    static const int v[] = {GR_VERDICT_HOLDS, GR_VERDICT_FAILS, GR_VERDICT_UNDECIDED,
+                            GR_VERDICT_DEPENDS};
+    return v[choice];
+}
+
+/* `vary = NAME v1 v2 ...` into k; GR_EINVAL naming the line when malformed. */
+static int
+parse_vary(const char *path, int line, const char *text, gr_claim *k)
+{
+    char buf[512];
+    if (strlen(text) >= sizeof buf)
+        return gr_error(GR_EINVAL, "%s:%d: vary: longer than %zu characters: '%s'", path, line,
+                        sizeof buf - 1, "vary");
+    snprintf(buf, sizeof buf, "%s", text);
+    char *save = NULL, *tok = strtok_r(buf, " \t", &save);
+    if (!tok || strlen(tok) >= sizeof k->vary_name)
+        return gr_error(GR_EINVAL, "%s:%d: vary needs NAME v1 v2 ...: '%s'", path, line, text);
+    snprintf(k->vary_name, sizeof k->vary_name, "%s", tok);
+    while ((tok = strtok_r(NULL, " \t", &save))) {
+        char *end;
+        errno = 0;
+        double v = strtod(tok, &end);
+        if (*end || end == tok || errno || !isfinite(v))
+            return gr_error(GR_EINVAL, "%s:%d: vary: not a number: '%s'", path, line, tok);
+        if (k->nvary == GR_MAX_VARY)
+            return gr_error(GR_EINVAL, "%s:%d: vary: more than %d values: '%s'", path, line,
+                            GR_MAX_VARY, text);
+        k->vary[k->nvary++] = v;
+    }
+    if (k->nvary == 0)
+        return gr_error(GR_EINVAL, "%s:%d: vary needs at least one value: '%s'", path, line,
+                        text);
+    return GR_OK;
+}
+
+/* Copy the text of sec.key into out[n]; a text that does not fit is refused naming its
+ * line, never cut (it would be shown cut in every output). *rc keeps the first error. */
 static void
-copy_text(const gr_config *c, const char *sec, const char *key, char *out, size_t n)
+copy_text(const char *path, const gr_config *c, const char *sec, const char *key, char *out,
+          size_t n, int *rc)
 {
     const char *t = "";
     if (gr_config_has(c, sec, key))
         gr_config_text(c, sec, key, &t);
+    if (strlen(t) >= n && *rc == GR_OK)
+        *rc = gr_error(GR_EINVAL, "%s:%d: longer than %zu characters: '%s'", path,
+                       gr_config_line(c, sec, key), n - 1, key);
     snprintf(out, n, "%s", t);
 }
 
@@ -73,11 +129,13 @@ gr_claims_load(const char *path, gr_claims *out)
     gr_config *c = gr_config_load(path, schema, sizeof schema / sizeof schema[0]);
     if (!c)
         return GR_EFORMAT;
-    char rel[200];
-    copy_text(c, "claims", "summary", rel, sizeof rel);
-    int rc = gr_path_beside(path, rel, out->summary, sizeof out->summary);
-    copy_text(c, "claims", "gmbp", out->gmbp, sizeof out->gmbp);
-    copy_text(c, "claims", "osg", out->osg, sizeof out->osg);
+    char rel[sizeof out->summary];
+    int rc = GR_OK;
+    copy_text(path, c, "claims", "summary", rel, sizeof rel, &rc);
+    if (rc == GR_OK)
+        rc = gr_path_beside(path, rel, out->summary, sizeof out->summary);
+    copy_text(path, c, "claims", "gmbp", out->gmbp, sizeof out->gmbp, &rc);
+    copy_text(path, c, "claims", "osg", out->osg, sizeof out->osg, &rc);
     const char *names[GR_MAX_CLAIMS];
     size_t n = gr_config_family(c, "claim.*", names, GR_MAX_CLAIMS);
     if (rc == GR_OK && n > GR_MAX_CLAIMS)
@@ -89,10 +147,13 @@ gr_claims_load(const char *path, gr_claims *out)
     for (size_t i = 0; i < n && rc == GR_OK; i++) {
         gr_claim *k = &out->claim[i];
         snprintf(k->id, sizeof k->id, "%s", names[i] + strlen("claim."));
-        copy_text(c, names[i], "statement", k->statement, sizeof k->statement);
-        copy_text(c, names[i], "where", k->where, sizeof k->where);
-        copy_text(c, names[i], "location", k->location, sizeof k->location);
-        copy_text(c, names[i], "note", k->note, sizeof k->note);
+        if (strlen(names[i] + strlen("claim.")) >= sizeof k->id && rc == GR_OK)
+            rc = gr_error(GR_EINVAL, "%s:%d: a claim id longer than %zu characters: '%s'", path,
+                          gr_config_line(c, names[i], "metric"), sizeof k->id - 1, names[i]);
+        copy_text(path, c, names[i], "statement", k->statement, sizeof k->statement, &rc);
+        copy_text(path, c, names[i], "where", k->where, sizeof k->where, &rc);
+        copy_text(path, c, names[i], "location", k->location, sizeof k->location, &rc);
+        copy_text(path, c, names[i], "note", k->note, sizeof k->note, &rc);
         int m, d = 0;
         gr_config_choice(c, names[i], "metric", &m);
         snprintf(k->metric, sizeof k->metric, "%s", metric_names[m]);
@@ -112,10 +173,21 @@ gr_claims_load(const char *path, gr_claims *out)
                           gr_config_line(c, names[i], "metric"), names[i]);
         const char *ek[GR_NSOURCES] = {"expect_simulation", "expect_test"};
         for (int s = 0; s < GR_NSOURCES; s++) {
-            k->expect[s] = -1;
+            k->expect[s] = GR_VERDICT_MISSING;
             int e;
             if (gr_config_has(c, names[i], ek[s]) && gr_config_choice(c, names[i], ek[s], &e) == 0)
-                k->expect[s] = e == 0 ? 1 : 0;
+                k->expect[s] = expect_verdict(e);
+        }
+        if (rc == GR_OK && gr_config_has(c, names[i], "vary")) {
+            const char *t;
+            int line = gr_config_line(c, names[i], "vary");
+            gr_config_text(c, names[i], "vary", &t);
+            /* Only the sweeps carry their assumptions in the summary (claims.h). */
+            if (m != 4)
+                rc = gr_error(GR_EINVAL, "%s:%d: vary is supported on gmbp_chaos_narrower "
+                              "only: '%s'", path, line, metric_names[m]);
+            else
+                rc = parse_vary(path, line, t, k);
         }
         /* A claim without an expectation yields no verdict, so it would pass unchecked; a
          * sweep metric has no test data to be judged on, so expect_test could only read
@@ -199,9 +271,55 @@ static void
 add_value(gr_claim_result *r, const char *name, double v)
 {
     if (r->nvalues < 4) {
-        snprintf(r->value_names[r->nvalues], sizeof r->value_names[0], "%s", name);
+        r->value_names[r->nvalues] = name;
         r->values[r->nvalues++] = v;
     }
+}
+
+/* Start result r of claim k on source src with the setup text prefix and name (copied
+ * whole, however long); false when memory runs out. */
+static bool
+start(gr_claim_result *r, const gr_claim *k, int src, const char *prefix, const char *name)
+{
+    memset(r, 0, sizeof *r);
+    r->claim = k;
+    r->source = src;
+    r->expect = k->expect[src];
+    r->assumed = NAN;
+    size_t len = strlen(prefix) + strlen(name) + 1;
+    if ((r->setup = malloc(len)))
+        snprintf(r->setup, len, "%s%s", prefix, name);
+    else {
+        gr_error(GR_ENOMEM, "out of memory: '%s'", "claims");
+        return false;
+    }
+    return true;
+}
+
+/* "label, name = v", allocated, or NULL. */
+static char *
+setup_with(const char *label, const char *name, double v)
+{
+    int len = snprintf(NULL, 0, "%s, %s = %g", label, name, v);
+    char *t = len < 0 ? NULL : malloc((size_t)len + 1);
+    if (t)
+        snprintf(t, (size_t)len + 1, "%s, %s = %g", label, name, v);
+    return t;
+}
+
+void
+gr_claim_results_free(gr_claim_result *r, size_t n)
+{
+    for (size_t i = 0; r && i < n; i++) {
+        free(r[i].setup);
+        r[i].setup = NULL;
+    }
+}
+
+int
+gr_claim_result_differs(const gr_claim_result *r)
+{
+    return r->expect != GR_VERDICT_NONE && r->verdict != r->expect;
 }
 
 static int
@@ -238,38 +356,141 @@ judge(const gr_claims *c, const gr_claim *k, const gr_json *summary, const char 
     return a2 >= k->threshold && b2 >= k->threshold;
 }
 
+/* Whether sweep s was made under assumption name = v: its "assumptions" object holds name
+ * with that value (to a relative 1e-9, so that 0.1 written and read back matches). */
+static bool
+made_under(const gr_json *s, const char *name, double v)
+{
+    double w;
+    if (!gr_json_number(gr_json_get(gr_json_get(s, "assumptions"), name), &w))
+        return false;
+    return fabs(w - v) <= 1e-9 * fmax(1.0, fabs(v));
+}
+
+/* gmbp_chaos_narrower on one sweep s (NULL: none made) into r. Two zero widths say nothing
+ * about which chaos interval is smaller: undecided, not fails. */
+static void
+judge_sweep(const gr_claims *c, const gr_json *s, int src, gr_claim_result *r)
+{
+    double wg = NAN, wo = NAN;
+    const gr_json *ds = gr_json_get(s, "designs");
+    for (size_t j = 0; j < gr_json_size(ds); j++) {
+        const gr_json *d = gr_json_at(ds, j);
+        const char *name = gr_json_string(gr_json_get(d, "design"));
+        double w;
+        if (!name || !gr_json_number(gr_json_get(d, "chaotic_width"), &w))
+            continue;
+        if (!strcmp(name, c->gmbp))
+            wg = w;
+        else if (!strcmp(name, c->osg))
+            wo = w;
+    }
+    add_value(r, "gmbp_chaotic_width", wg);
+    add_value(r, "osg_chaotic_width", wo);
+    if (isnan(wg) || isnan(wo) || src != GR_SOURCE_SIMULATION)
+        r->verdict = GR_VERDICT_MISSING;
+    else if (wg == 0 && wo == 0)
+        r->verdict = GR_VERDICT_UNDECIDED;
+    else
+        r->verdict = wg < wo ? GR_VERDICT_HOLDS : GR_VERDICT_FAILS;
+}
+
+/* The overall verdict of n verdicts at the values of a `vary`: missing if one is, the
+ * common verdict if all agree, depends otherwise. */
+static int
+overall(const int *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (v[i] == GR_VERDICT_MISSING)
+            return GR_VERDICT_MISSING;
+    for (size_t i = 1; i < n; i++)
+        if (v[i] != v[0])
+            return GR_VERDICT_DEPENDS;
+    return n ? v[0] : GR_VERDICT_MISSING;
+}
+
+/* The distinct sweep labels of the summary, in order of first appearance. */
+static size_t
+sweep_labels(const gr_json *sw, const char *out[], size_t max)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < gr_json_size(sw); i++) {
+        const char *l = gr_json_string(gr_json_get(gr_json_at(sw, i), "label"));
+        l = l ? l : "sweep";
+        bool seen = false;
+        for (size_t k = 0; k < n; k++)
+            seen = seen || strcmp(out[k], l) == 0;
+        if (!seen && n < max)
+            out[n++] = l;
+    }
+    return n;
+}
+
+/* The sweep of label made under name = v, or NULL. */
+static const gr_json *
+find_sweep(const gr_json *sw, const char *label, const char *name, double v)
+{
+    for (size_t i = 0; i < gr_json_size(sw); i++) {
+        const gr_json *s = gr_json_at(sw, i);
+        const char *l = gr_json_string(gr_json_get(s, "label"));
+        if (!strcmp(l ? l : "sweep", label) && made_under(s, name, v))
+            return s;
+    }
+    return NULL;
+}
+
+/* gmbp_chaos_narrower with a `vary`: per label, a result per value (shown, not checked)
+ * and the overall one. Stops short (returning what it made) when out is full or memory
+ * runs out. */
+static size_t
+judge_varied(const gr_claims *c, const gr_claim *k, const gr_json *sw, int src,
+             gr_claim_result *out, size_t max)
+{
+    const char *labels[64];
+    size_t nl = sweep_labels(sw, labels, 64), n = 0;
+    for (size_t i = 0; i < nl && n + k->nvary + 1 <= max; i++) {
+        int v[GR_MAX_VARY];
+        for (size_t j = 0; j < k->nvary; j++) {
+            gr_claim_result *r = &out[n];
+            if (!start(r, k, src, "", ""))
+                return n;
+            free(r->setup);
+            if (!(r->setup = setup_with(labels[i], k->vary_name, k->vary[j]))) {
+                gr_error(GR_ENOMEM, "out of memory: '%s'", "claims");
+                return n;
+            }
+            n++;
+            r->expect = GR_VERDICT_NONE;
+            r->assumption = k->vary_name;
+            r->assumed = k->vary[j];
+            judge_sweep(c, find_sweep(sw, labels[i], k->vary_name, k->vary[j]), src, r);
+            v[j] = r->verdict;
+        }
+        gr_claim_result *r = &out[n];
+        if (!start(r, k, src, "", labels[i]))
+            return n;
+        n++;
+        r->assumption = k->vary_name;
+        r->verdict = overall(v, k->nvary);
+    }
+    return n;
+}
+
 /* gmbp_chaos_narrower: one result per sweep of the summary, on the simulation. */
 static size_t
 judge_sweeps(const gr_claims *c, const gr_claim *k, const gr_json *summary, int src,
              gr_claim_result *out, size_t max)
 {
     const gr_json *sw = gr_json_get(summary, "sweeps");
+    if (k->nvary)
+        return judge_varied(c, k, sw, src, out, max);
     size_t n = 0;
     for (size_t i = 0; i < gr_json_size(sw) && n < max; i++) {
         const gr_json *s = gr_json_at(sw, i);
-        gr_claim_result *r = &out[n++];
-        memset(r, 0, sizeof *r);
-        r->claim = k;
-        r->source = src;
-        r->expect = k->expect[src];
         const char *label = gr_json_string(gr_json_get(s, "label"));
-        snprintf(r->setup, sizeof r->setup, "%.31s", label ? label : "sweep");
-        double wg = NAN, wo = NAN;
-        const gr_json *ds = gr_json_get(s, "designs");
-        for (size_t j = 0; j < gr_json_size(ds); j++) {
-            const gr_json *d = gr_json_at(ds, j);
-            const char *name = gr_json_string(gr_json_get(d, "design"));
-            double w;
-            if (!name || !gr_json_number(gr_json_get(d, "chaotic_width"), &w))
-                continue;
-            if (!strcmp(name, c->gmbp))
-                wg = w;
-            else if (!strcmp(name, c->osg))
-                wo = w;
-        }
-        add_value(r, "gmbp_chaotic_width", wg);
-        add_value(r, "osg_chaotic_width", wo);
-        r->verdict = isnan(wg) || isnan(wo) || src != GR_SOURCE_SIMULATION ? -1 : wg < wo;
+        if (!start(&out[n], k, src, "", label ? label : "sweep"))
+            break;
+        judge_sweep(c, s, src, &out[n++]);
     }
     return n;
 }
@@ -282,7 +503,7 @@ gr_claims_evaluate(const gr_claims *c, const gr_json *summary, gr_claim_result *
     for (size_t i = 0; i < c->n; i++) {
         const gr_claim *k = &c->claim[i];
         for (int s = 0; s < GR_NSOURCES; s++) {
-            if (k->expect[s] < 0)
+            if (k->expect[s] == GR_VERDICT_MISSING)
                 continue;
             bool any = false;
             /* A sweep metric is judged per sweep, the others per condition. */
@@ -293,23 +514,16 @@ gr_claims_evaluate(const gr_claims *c, const gr_json *summary, gr_claim_result *
                 any = got > 0;
             }
             for (size_t j = 0; !per_sweep && j < nc && n < max; j++) {
-                gr_claim_result *r = &out[n];
-                memset(r, 0, sizeof *r);
-                r->claim = k;
-                r->source = s;
-                r->expect = k->expect[s];
-                snprintf(r->setup, sizeof r->setup, "condition %s", conds[j]);
-                r->verdict = judge(c, k, summary, conds[j], s, r);
+                if (!start(&out[n], k, s, "condition ", conds[j]))
+                    return n;
+                out[n].verdict = judge(c, k, summary, conds[j], s, &out[n]);
                 n++;
                 any = true;
             }
             if (!any && n < max) { /* nothing to judge it on at all */
-                memset(&out[n], 0, sizeof out[n]);
-                out[n].claim = k;
-                out[n].source = s;
-                out[n].expect = k->expect[s];
-                out[n].verdict = -1;
-                snprintf(out[n].setup, sizeof out[n].setup, "none");
+                if (!start(&out[n], k, s, "", "none"))
+                    return n;
+                out[n].verdict = GR_VERDICT_MISSING;
                 n++;
             }
         }
@@ -328,6 +542,11 @@ gr_claims_json(gr_json *arr, const gr_claim_result *r, size_t n)
         gr_json_add_string(o, "metric", r[i].claim->metric);
         gr_json_add_string(o, "source", gr_claim_source_name(r[i].source));
         gr_json_add_string(o, "setup", r[i].setup);
+        if (r[i].assumption) {
+            gr_json_add_string(o, "assumption", r[i].assumption);
+            if (!isnan(r[i].assumed))
+                gr_json_add_number(o, "value", r[i].assumed);
+        }
         gr_json *v = gr_json_add_object(o, "values");
         for (size_t k = 0; k < r[i].nvalues; k++)
             gr_json_add_number(v, r[i].value_names[k], r[i].values[k]);

@@ -194,12 +194,13 @@ claims_html(FILE *f, const session *ss)
         const gr_claim_result *r = &ss->cr[i];
         fprintf(f, "<tr><td class=l>%s</td><td class=l>", r->claim->id);
         gr_html_text(f, r->claim->statement);
-        fprintf(f, "</td><td class=l>%s</td><td class=l>%s</td><td class=l>",
-                gr_claim_source_name(r->source), r->setup);
+        fprintf(f, "</td><td class=l>%s</td><td class=l>", gr_claim_source_name(r->source));
+        gr_html_text(f, r->setup); /* a sweep's label, whole (claims.h) */
+        fputs("</td><td class=l>", f);
         for (size_t k = 0; k < r->nvalues; k++)
             fprintf(f, "%s %.4g<br>", r->value_names[k], r->values[k]);
         fprintf(f, "</td><td class=\"l %s\">%s</td><td class=l>%s</td><td class=l>",
-                r->verdict == r->expect ? "ok" : "bad", gr_claim_verdict_name(r->verdict),
+                gr_claim_result_differs(r) ? "bad" : "ok", gr_claim_verdict_name(r->verdict),
                 gr_claim_verdict_name(r->expect));
         gr_html_text(f, r->claim->note);
         fputs("</td></tr>\n", f);

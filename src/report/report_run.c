@@ -271,7 +271,7 @@ gr_report_run(gr_session *ss, const gr_report_cfg *cfg, gr_report *out)
     out->nsetups = ss->n;
     out->nclaims = ss->ncr;
     for (size_t i = 0; i < ss->ncr; i++)
-        out->claims_differ += ss->cr[i].verdict != ss->cr[i].expect;
+        out->claims_differ += gr_claim_result_differs(&ss->cr[i]) != 0;
     return rc;
 }
 

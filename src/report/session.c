@@ -316,6 +316,7 @@ gr_session_free(gr_session *ss)
         gr_analysis_free(ss->s[i].an_test);
     }
     free(ss->claims_set);
+    gr_claim_results_free(ss->cr, ss->ncr);
     free(ss->cr);
     free(ss->path);
     free(ss);
