@@ -124,8 +124,201 @@ test_verdicts_read_the_m_s2_keys_and_the_old_ones_only_without_them(void **state
         assert_int_equal(n, 1);
         assert_int_equal(r[0].verdict, 1);
         assert_true(r[0].values[0] == 1.0 && r[0].values[1] == 2.0);
+        gr_claim_results_free(r, n);
         gr_json_free(doc);
     }
+    free(c);
+    tu_rmdir(dir);
+}
+
+#define SWEEP_HEAD(extra)                                                                  \
+    HEAD "[claim.5]\nstatement = s\nwhere = w\nmetric = gmbp_chaos_narrower\n" extra
+#define SWEEP_CLAIM(extra) SWEEP_HEAD(extra) "note = n\n"
+
+/* One sweep entry of a summary: label, assumptions (a JSON object's members, may be
+ * empty), and the two chaotic widths. */
+static void
+sweep_entry(char *buf, size_t n, const char *label, const char *assumptions, double wg,
+            double wo)
+{
+    snprintf(buf, n,
+             "{\"label\": \"%s\", \"assumptions\": {%s}, \"designs\": ["
+             "{\"design\": \"GMBP\", \"chaotic_width\": %g}, "
+             "{\"design\": \"OSG\", \"chaotic_width\": %g}]}",
+             label, assumptions, wg, wo);
+}
+
+/* Evaluate claims text on a summary {"sweeps": [entries]}; the results in r[max]. */
+static size_t
+evaluate_sweeps(const char *dir, const char *claims, const char *entries, gr_claims *c,
+                gr_claim_result *r, size_t max)
+{
+    assert_int_equal(load_text(dir, claims, c), GR_OK);
+    char doc_text[4096];
+    snprintf(doc_text, sizeof doc_text, "{\"sweeps\": [%s]}", entries);
+    gr_json *doc = gr_json_parse(doc_text);
+    assert_non_null(doc);
+    size_t n = gr_claims_evaluate(c, doc, r, max);
+    gr_json_free(doc);
+    return n;
+}
+
+/* Chaotic width 0 against 0 cannot say which interval is smaller: undecided. 0 against a
+ * positive width holds, a positive against 0 fails, by the definition "GMBP's width below
+ * the OSG's". */
+static void
+test_two_zero_chaotic_widths_are_undecided(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    gr_claims *c = calloc(1, sizeof *c);
+    static const struct {
+        double wg, wo;
+        int verdict;
+    } cases[] = {{0, 0, GR_VERDICT_UNDECIDED}, {0, 0.2, GR_VERDICT_HOLDS},
+                 {0.1, 0, GR_VERDICT_FAILS}, {0.3, 0.3, GR_VERDICT_FAILS}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char e[512];
+        sweep_entry(e, sizeof e, "speed", "", cases[i].wg, cases[i].wo);
+        gr_claim_result r[4];
+        size_t n = evaluate_sweeps(dir, SWEEP_CLAIM("expect_simulation = undecided\n"), e, c,
+                                   r, 4);
+        assert_int_equal(n, 1);
+        assert_int_equal(r[0].verdict, cases[i].verdict);
+        assert_int_equal(r[0].expect, GR_VERDICT_UNDECIDED);
+        assert_int_equal(gr_claim_result_differs(&r[0]), cases[i].verdict != GR_VERDICT_UNDECIDED);
+        gr_claim_results_free(r, n);
+    }
+    assert_string_equal(gr_claim_verdict_name(GR_VERDICT_UNDECIDED), "undecided");
+    free(c);
+    tu_rmdir(dir);
+}
+
+/* vary = static_error_um 0 5 10: one result per value, unchecked, and an overall one that
+ * is depends when the values' verdicts differ, the common verdict when they agree, and
+ * missing when a value has no sweep. */
+static void
+test_a_varied_claim_gives_a_verdict_per_value_and_an_overall_one(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    gr_claims *c = calloc(1, sizeof *c);
+    const char *claims = SWEEP_CLAIM("expect_simulation = depends\n"
+                                     "vary = static_error_um 0 5 10\n");
+    char e0[400], e5[400], e10[400], plain[400], entries[2048];
+    /* 0 um: no chaos on either (undecided); 5 um: OSG only (holds); 10 um: both, GMBP
+     * wider (fails). The entry without assumptions belongs to no value. */
+    sweep_entry(e0, sizeof e0, "speed", "\"static_error_um\": 0", 0, 0);
+    sweep_entry(e5, sizeof e5, "speed", "\"static_error_um\": 5", 0, 0.24);
+    sweep_entry(e10, sizeof e10, "speed", "\"static_error_um\": 10", 0.5, 0.4);
+    sweep_entry(plain, sizeof plain, "speed", "", 9, 1);
+    snprintf(entries, sizeof entries, "%s, %s, %s, %s", plain, e10, e0, e5);
+    gr_claim_result r[8];
+    size_t n = evaluate_sweeps(dir, claims, entries, c, r, 8);
+    assert_int_equal(c->claim[0].nvary, 3);
+    assert_int_equal(n, 4);
+    static const int per_value[] = {GR_VERDICT_UNDECIDED, GR_VERDICT_HOLDS, GR_VERDICT_FAILS};
+    static const double values[] = {0, 5, 10};
+    for (size_t j = 0; j < 3; j++) {
+        assert_int_equal(r[j].verdict, per_value[j]);
+        assert_int_equal(r[j].expect, GR_VERDICT_NONE);
+        assert_false(gr_claim_result_differs(&r[j]));
+        assert_true(r[j].assumed == values[j]);
+        assert_string_equal(r[j].assumption, "static_error_um");
+    }
+    assert_string_equal(r[1].setup, "speed, static_error_um = 5");
+    assert_int_equal(r[3].verdict, GR_VERDICT_DEPENDS);
+    assert_string_equal(r[3].setup, "speed");
+    assert_false(gr_claim_result_differs(&r[3]));
+    gr_claim_results_free(r, n);
+
+    /* All values agree: the common verdict (here holds at 5 and 10). */
+    sweep_entry(e10, sizeof e10, "speed", "\"static_error_um\": 10", 0.1, 0.4);
+    snprintf(entries, sizeof entries, "%s, %s", e5, e10);
+    n = evaluate_sweeps(dir, SWEEP_CLAIM("expect_simulation = holds\n"
+                                         "vary = static_error_um 5 10\n"),
+                        entries, c, r, 8);
+    assert_int_equal(n, 3);
+    assert_int_equal(r[2].verdict, GR_VERDICT_HOLDS);
+    gr_claim_results_free(r, n);
+
+    /* A value with no sweep: missing for it and overall. */
+    n = evaluate_sweeps(dir, SWEEP_CLAIM("expect_simulation = holds\n"
+                                         "vary = static_error_um 5 20\n"),
+                        entries, c, r, 8);
+    assert_int_equal(n, 3);
+    assert_int_equal(r[0].verdict, GR_VERDICT_HOLDS);
+    assert_int_equal(r[1].verdict, GR_VERDICT_MISSING);
+    assert_int_equal(r[2].verdict, GR_VERDICT_MISSING);
+    assert_true(gr_claim_result_differs(&r[2]));
+    gr_claim_results_free(r, n);
+    free(c);
+    tu_rmdir(dir);
+}
+
+/* A malformed vary, or one on a metric the summary has no assumptions for, is refused
+ * naming its line (line 9: 4 of [claims], the section, statement, where, metric, expect). */
+static void
+test_a_bad_vary_is_refused_naming_its_line(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    gr_claims *c = calloc(1, sizeof *c);
+    assert_int_equal(load_text(dir, SWEEP_CLAIM("expect_simulation = holds\n"
+                                                "vary = static_error_um 0 five\n"), c),
+                     GR_EINVAL);
+    tu_assert_contains(gr_errmsg(), "c.ini:10: vary: not a number: 'five'");
+    assert_int_equal(load_text(dir, SWEEP_CLAIM("expect_simulation = holds\n"
+                                                "vary = static_error_um\n"), c),
+                     GR_EINVAL);
+    tu_assert_contains(gr_errmsg(), "c.ini:10: vary needs at least one value");
+    assert_int_equal(load_text(dir, HEAD "[claim.1]\nstatement = s\nwhere = w\n"
+                                         "metric = gmbp_rms_below_osg\nlocation = L\n"
+                                         "direction = y\nexpect_simulation = holds\n"
+                                         "vary = static_error_um 0 5\nnote = n\n", c),
+                     GR_EINVAL);
+    tu_assert_contains(gr_errmsg(), "c.ini:12: vary is supported on gmbp_chaos_narrower only");
+    free(c);
+    tu_rmdir(dir);
+}
+
+/* A sweep label far longer than the 31 characters the results once kept is shown whole by
+ * `gearrig claims` in its text and its JSON; a design name longer than its field is refused
+ * with its line, never cut. */
+static void
+test_a_long_label_is_kept_whole_in_text_and_json(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    const char *label = "backlash b/b_c at Omega 1.8 (Table 5), a label of more than sixty "
+                        "characters";
+    char e[512], summary[1024];
+    sweep_entry(e, sizeof e, label, "", 0, 0);
+    snprintf(summary, sizeof summary, "{\"sweeps\": [%s]}", e);
+    tu_write(tu_path(dir, "s.json"), summary);
+    tu_write(tu_path(dir, "c.ini"), SWEEP_CLAIM("expect_simulation = undecided\n"));
+    tu_result r = tu_run("claims", tu_path(dir, "c.ini"), NULL);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.out, label);
+    tu_assert_contains(r.out, "undecided");
+    tu_run_free(&r);
+    r = tu_run("claims", tu_path(dir, "c.ini"), "--json", NULL);
+    assert_int_equal(r.status, 0);
+    gr_json *doc = gr_json_parse(r.out);
+    assert_non_null(doc);
+    const gr_json *k = gr_json_at(gr_json_get(doc, "claims"), 0);
+    assert_string_equal(gr_json_string(gr_json_get(k, "setup")), label);
+    assert_string_equal(gr_json_string(gr_json_get(k, "verdict")), "undecided");
+    gr_json_free(doc);
+    tu_run_free(&r);
+
+    char big[1200]; /* a design name of 100 characters, the field holds 63 */
+    snprintf(big, sizeof big, "[claims]\nsummary = s.json\ngmbp = %0100d\nosg = OSG\n"
+             "[claim.5]\nstatement = s\nwhere = w\nmetric = gmbp_chaos_narrower\n"
+             "expect_simulation = undecided\nnote = n\n", 0);
+    gr_claims *c = calloc(1, sizeof *c);
+    assert_int_equal(load_text(dir, big, c), GR_EINVAL);
+    tu_assert_contains(gr_errmsg(), "c.ini:3: longer than 63 characters: 'gmbp'");
     free(c);
     tu_rmdir(dir);
 }
@@ -139,6 +332,10 @@ main(void)
         cmocka_unit_test(test_a_sweep_metric_expected_on_the_test_is_refused_naming_its_line),
         cmocka_unit_test(test_the_shipped_claims_file_loads),
         cmocka_unit_test(test_verdicts_read_the_m_s2_keys_and_the_old_ones_only_without_them),
+        cmocka_unit_test(test_two_zero_chaotic_widths_are_undecided),
+        cmocka_unit_test(test_a_varied_claim_gives_a_verdict_per_value_and_an_overall_one),
+        cmocka_unit_test(test_a_bad_vary_is_refused_naming_its_line),
+        cmocka_unit_test(test_a_long_label_is_kept_whole_in_text_and_json),
     };
     return cmocka_run_group_tests_name("claims", tests, NULL, NULL);
 }

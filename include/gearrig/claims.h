@@ -50,14 +50,14 @@ enum { GR_SOURCE_SIMULATION = 0, GR_SOURCE_TEST = 1, GR_NSOURCES = 2 };
 
 typedef struct {
     char id[24];                /* N of [claim.N] */
-    char statement[512];        /* the paper's words */
+    char statement[200];        /* the paper's words */
     char where[200];            /* where the paper says it */
     char metric[32];
     char location[64];          /* the channel it is read on */
     char direction[4];
     double threshold;           /* mesh_lines_share only */
     int expect[GR_NSOURCES];    /* GR_VERDICT_*, MISSING: not checked for that source */
-    char note[512];  
+    char note[200];
     char vary_name[32];         /* the assumption varied ("" when none) */
     double vary[GR_MAX_VARY];   /* its values */
     size_t nvary;
