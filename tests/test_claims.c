@@ -232,6 +232,14 @@ test_a_varied_claim_gives_a_verdict_per_value_and_an_overall_one(void **state)
     assert_false(gr_claim_result_differs(&r[3]));
     gr_claim_results_free(r, n);
 
+    /* The same claim without vary judges only the sweep made with no assumption of its
+     * own: 9 against 1, fails. */
+    n = evaluate_sweeps(dir, SWEEP_CLAIM("expect_simulation = fails\n"), entries, c, r, 8);
+    assert_int_equal(n, 1);
+    assert_int_equal(r[0].verdict, GR_VERDICT_FAILS);
+    assert_true(r[0].values[0] == 9.0 && r[0].values[1] == 1.0);
+    gr_claim_results_free(r, n);
+
     /* All values agree: the common verdict (here holds at 5 and 10). */
     sweep_entry(e10, sizeof e10, "speed", "\"static_error_um\": 10", 0.1, 0.4);
     snprintf(entries, sizeof entries, "%s, %s", e5, e10);

@@ -19,11 +19,14 @@
  *                        nothing about which interval is smaller)
  *
  * A claim may be judged over a stated range of an assumption: `vary = NAME v1 v2 ...`
- * (gmbp_chaos_narrower only). Each sweep of the summary may carry "assumptions": {NAME:
- * value}; for every sweep label the claim gets one result per value (the sweep of that label
- * made under NAME = value; missing when there is none), which is shown but not checked, and
- * one overall result, checked against the expectation: holds, fails or undecided when every
+ * (gmbp_chaos_narrower only). A sweep of the summary may carry "assumptions": {NAME:
+ * value} (a sweep of the sweeps file that sets static_error_um). For every label of the
+ * sweeps that carry NAME the claim gets one result per value (the sweep of that label made
+ * under NAME = value; missing when there is none), which is shown but not checked, and one
+ * overall result, checked against the expectation: holds, fails or undecided when every
  * value gives that verdict, depends when they differ, missing when one value has no data.
+ * A claim without `vary` judges only the sweeps that carry no assumptions (those made with
+ * the gear configs as they are).
  */
 #ifndef GEARRIG_CLAIMS_H
 #define GEARRIG_CLAIMS_H

@@ -409,12 +409,22 @@ overall(const int *v, size_t n)
     return n ? v[0] : GR_VERDICT_MISSING;
 }
 
-/* The distinct sweep labels of the summary, in order of first appearance. */
+/* Whether sweep s states an assumption of its own (a non-empty "assumptions" object). */
+static bool
+assumes(const gr_json *s)
+{
+    return gr_json_size(gr_json_get(s, "assumptions")) > 0;
+}
+
+/* The distinct labels of the sweeps that state assumption name, in order of first
+ * appearance. */
 static size_t
-sweep_labels(const gr_json *sw, const char *out[], size_t max)
+sweep_labels(const gr_json *sw, const char *name, const char *out[], size_t max)
 {
     size_t n = 0;
     for (size_t i = 0; i < gr_json_size(sw); i++) {
+        if (!gr_json_get(gr_json_get(gr_json_at(sw, i), "assumptions"), name))
+            continue;
         const char *l = gr_json_string(gr_json_get(gr_json_at(sw, i), "label"));
         l = l ? l : "sweep";
         bool seen = false;
@@ -447,7 +457,7 @@ judge_varied(const gr_claims *c, const gr_claim *k, const gr_json *sw, int src,
              gr_claim_result *out, size_t max)
 {
     const char *labels[64];
-    size_t nl = sweep_labels(sw, labels, 64), n = 0;
+    size_t nl = sweep_labels(sw, k->vary_name, labels, 64), n = 0;
     for (size_t i = 0; i < nl && n + k->nvary + 1 <= max; i++) {
         int v[GR_MAX_VARY];
         for (size_t j = 0; j < k->nvary; j++) {
@@ -487,6 +497,8 @@ judge_sweeps(const gr_claims *c, const gr_claim *k, const gr_json *summary, int 
     size_t n = 0;
     for (size_t i = 0; i < gr_json_size(sw) && n < max; i++) {
         const gr_json *s = gr_json_at(sw, i);
+        if (assumes(s)) /* made under a varied assumption: for a claim with `vary` */
+            continue;
         const char *label = gr_json_string(gr_json_get(s, "label"));
         if (!start(&out[n], k, src, "", label ? label : "sweep"))
             break;

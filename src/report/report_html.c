@@ -47,6 +47,8 @@ sweeps_html(FILE *f, const char *dir, const sweeps *w, int *rc)
         const sweep_def *d = &w->sw[i];
         fputs("<h3>", f);
         gr_html_text(f, d->label);
+        if (!isnan(d->static_error_um)) /* the sweep's own e of Eq. (9), an assumption */
+            fprintf(f, ", static error e = %g um (assumed)", d->static_error_um);
         fputs("</h3>\n<table><tr><th class=l>design</th><th>points</th><th>periodic</th>"
               "<th>quasi-periodic</th><th>chaotic</th><th>other</th><th>chaotic width</th>"
               "<th class=l>chaotic at</th></tr>\n", f);

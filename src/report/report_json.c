@@ -76,6 +76,9 @@ sweeps_json(gr_json *arr, const sweeps *w)
         gr_json_add_string(o, "label", d->label);
         gr_json_add_string(o, "param", gr_gearsys_param_label((gr_gearsys_param)d->param));
         gr_json_add_number(o, "omega", d->omega);
+        if (!isnan(d->static_error_um)) /* the assumption a claim's `vary` reads */
+            gr_json_add_number(gr_json_add_object(o, "assumptions"), "static_error_um",
+                               d->static_error_um);
         gr_json *ds = gr_json_add_array(o, "designs");
         for (size_t k = 0; k < w->ndesigns; k++) {
             const sweep_run *r = &d->run[k];

@@ -47,6 +47,7 @@ typedef struct {
     char label[200];
     int param;
     double from, to, omega;
+    double static_error_um;     /* e of Eq. (9) set for this sweep; NAN: the gear configs' */
     long steps;
     sweep_run run[MAX_DESIGNS];
 } sweep_def;

@@ -35,6 +35,10 @@ run_sweep(const sweeps *w, sweep_def *d, size_t di, char *name, size_t name_n)
     if (rc != GR_OK)
         return rc;
     snprintf(name, name_n, "%s", m.gs.name);
+    /* A sweep that states its own static transmission error (an assumption varied by a
+     * claim, claims.h) replaces the gear config's in the model's copy of the parameters. */
+    if (!isnan(d->static_error_um))
+        m.g.p.e_mesh_m = d->static_error_um * 1e-6;
     double y0[GR_DYN_NSTATE];
     gr_gearsys_start(&m.g, y0);
     gr_sweep_cfg cfg = {.from = d->from, .to = d->to, .steps = d->steps,

@@ -55,6 +55,8 @@ static const gr_key_spec sweeps_schema[] = {
     {"sweep.*", "steps", GR_KEY_INT, GR_KEY_REQUIRED, 2, 10000, NULL, "values, ends included"},
     {"sweep.*", "omega", GR_KEY_REAL, GR_KEY_MIN_OPEN, 0, 100, NULL,
      "Omega of the base point (absent: from [operating] speed_rpm)"},
+    {"sweep.*", "static_error_um", GR_KEY_REAL, 0, 0, 1000, NULL,
+     "e of Eq. (9) for this sweep, an assumption (absent: the gear configs')"},
 };
 
 static int
@@ -158,6 +160,9 @@ load_sweeps(const char *path, sweeps *w)
         d->omega = NAN;
         if (gr_config_has(c, names[i], "omega"))
             gr_config_real(c, names[i], "omega", &d->omega);
+        d->static_error_um = NAN;
+        if (gr_config_has(c, names[i], "static_error_um"))
+            gr_config_real(c, names[i], "static_error_um", &d->static_error_um);
     }
     w->n = rc == GR_OK ? ns : 0;
     gr_config_free(c);
