@@ -36,6 +36,10 @@ run_sweep(const sweeps *w, sweep_def *d, size_t di, char *name, size_t name_n)
     if (rc != GR_OK)
         return rc;
     snprintf(name, name_n, "%s", m.gs.name);
+    /* A sweep that states its own static transmission error (an assumption varied by a
+     * claim, claims.h) replaces the gear config's in the model's copy of the parameters. */
+    if (!isnan(d->static_error_um))
+        m.g.p.e_mesh_m = d->static_error_um * 1e-6;
     double y0[GR_DYN_NSTATE];
     gr_gearsys_start(&m.g, y0);
     gr_sweep_cfg cfg = {.from = d->from, .to = d->to, .steps = d->steps,
@@ -274,7 +278,7 @@ gr_report_run(gr_session *ss, const gr_report_cfg *cfg, gr_report *out)
     out->nsetups = ss->n;
     out->nclaims = ss->ncr;
     for (size_t i = 0; i < ss->ncr; i++)
-        out->claims_differ += ss->cr[i].verdict != ss->cr[i].expect;
+        out->claims_differ += gr_claim_result_differs(&ss->cr[i]) != 0;
     return rc;
 }
 
