@@ -776,6 +776,17 @@ test_mat_files_of_scipy_and_matio_read_their_established_values(void **state)
     write_bytes(tu_path(dir, "n.mat"), &nm);
     write_sidecar(tu_path(dir, "n.ini"), "n.mat", "fs_hz = 100", 1);
     refused(tu_path(dir, "n.ini"), "n.mat: element at byte 168 says 1291845642 bytes", NULL);
+    /* Dimensions of a reserved type, or negative (a fuzzer's finding: libmatio asked for
+     * 2 GB from the 272 bytes): refused before libmatio reads them. The dims tag is at byte
+     * 152, its second dimension at 164. */
+    nm.b[0xaf] = bytes272[0xaf];
+    nm.b[0x98] = 0x0a;
+    write_bytes(tu_path(dir, "n.mat"), &nm);
+    refused(tu_path(dir, "n.ini"), "n.mat: matrix at byte 128 has no valid dimensions", NULL);
+    nm.b[0x98] = bytes272[0x98];
+    nm.b[0xa7] = (char)0x80;
+    write_bytes(tu_path(dir, "n.mat"), &nm);
+    refused(tu_path(dir, "n.ini"), "n.mat: matrix at byte 128 has a negative dimension", NULL);
     /* No header at all (MAT v4 or not MAT). */
     tu_write(tu_path(dir, "n.mat"), "not a MAT file\n");
     refused(tu_path(dir, "n.ini"), "no MAT v5/v7/v7.3 header", NULL);

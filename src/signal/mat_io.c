@@ -299,6 +299,48 @@ read_tag(FILE *f, uint64_t at, uint32_t *type, uint64_t *n)
     return true;
 }
 
+/* The dimensions of an uncompressed miMATRIX whose contents start at at and hold n bytes
+ * (its second sub-element, after the array flags): miINT32, at least two, none negative,
+ * and for a cell, struct or object array (whose elements libmatio allocates when it reads
+ * the header) no more elements than 8 a byte of the matrix; a numeric variable's claim is
+ * checked against its data when read, naming the variable. libmatio sizes what it
+ * allocates from these before it reads (a fuzzer's finding: a 272-byte file whose dims
+ * element, of a reserved type, made it ask for 2 GB). */
+static int
+check_dims(FILE *f, const char *path, uint64_t at, uint64_t n)
+{
+    uint32_t ftype, dtype;
+    uint64_t fn, dn;
+    unsigned char flags[8];
+    if (n < 16 || !read_tag(f, at, &ftype, &fn) || (ftype >> 16) || fn != 8
+        || fread(flags, 1, 8, f) != 8)
+        return gr_error(GR_EFORMAT, "%s: matrix at byte %llu has no array flags", path,
+                        (unsigned long long)at - 8);
+    bool container = flags[0] >= 1 && flags[0] <= 3; /* mxCELL, mxSTRUCT, mxOBJECT_CLASS */
+    if (n < 24 || !read_tag(f, at + 16, &dtype, &dn) || dtype != 5 || dn < 8 || dn % 4
+        || dn > n - 24)
+        return gr_error(GR_EFORMAT, "%s: matrix at byte %llu has no valid dimensions (miINT32, "
+                        "two or more)", path, (unsigned long long)at - 8);
+    uint64_t count = 1;
+    for (uint64_t k = 0; k < dn / 4; k++) {
+        unsigned char d[4];
+        if (fread(d, 1, 4, f) != 4)
+            return gr_error(GR_EFORMAT, "%s: matrix at byte %llu: dimensions cut short", path,
+                            (unsigned long long)at - 8);
+        uint32_t v = (uint32_t)d[0] | (uint32_t)d[1] << 8 | (uint32_t)d[2] << 16
+                     | (uint32_t)d[3] << 24;
+        if (v > INT32_MAX)
+            return gr_error(GR_EFORMAT, "%s: matrix at byte %llu has a negative dimension", path,
+                            (unsigned long long)at - 8);
+        count = v == 0 || count == 0 ? 0 : count > UINT64_MAX / v ? UINT64_MAX : count * v;
+    }
+    if (container && count / 8 > n)
+        return gr_error(GR_EFORMAT, "%s: matrix at byte %llu says %llu elements in %llu bytes",
+                        path, (unsigned long long)at - 8, (unsigned long long)count,
+                        (unsigned long long)n);
+    return GR_OK;
+}
+
 /* Every element in [at, end) fits in it, and so does every sub-element of an uncompressed
  * miMATRIX (14), recursively to a depth of 8: libmatio trusts a name's or a variable's
  * length and allocates it before reading (a 1.3 GB name in a 272-byte file was a fuzzer's
@@ -318,8 +360,10 @@ check_elements(FILE *f, const char *path, uint64_t at, uint64_t end, int depth)
                             "follow it%s", path, (unsigned long long)at, (unsigned long long)n,
                             (unsigned long long)(end - at - 8),
                             depth ? " in the variable that holds it" : ": truncated");
-        if ((type & 0xffff) == 14 && depth < 8) {
-            int rc = check_elements(f, path, at + 8, at + 8 + n, depth + 1);
+        if ((type & 0xffff) == 14 && depth < 8 && n > 0) {
+            int rc = check_dims(f, path, at + 8, n);
+            if (rc == GR_OK)
+                rc = check_elements(f, path, at + 8, at + 8 + n, depth + 1);
             if (rc != GR_OK)
                 return rc;
         }

@@ -59,6 +59,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         gr_json *root = gr_json_object();
         gr_claims_json(gr_json_add_array(root, "claims"), results, n);
         gr_json_free(root);
+        gr_claim_results_free(results, n); /* each result owns its setup text (claims.h) */
     }
     gr_json_free(doc);
     free(text);
