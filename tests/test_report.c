@@ -105,6 +105,61 @@ test_report_writes_every_figure_and_its_numbers_and_claims_guard_the_verdicts(vo
     char cell[64];
     snprintf(cell, sizeof cell, "<td>%.4g</td>", rms);
     tu_assert_contains(html, cell);
+    /* Keys with units beside the old ones: m/s^2, or g times standard gravity. */
+    const char *unit = gr_json_string(gr_json_get(ch, "amp_unit"));
+    assert_non_null(unit);
+    double rms_si = NAN, g_n = strcmp(unit, "g") == 0 ? 9.80665 : 1.0;
+    assert_true(gr_json_number(gr_json_get(ch, "band_rms_m_s2"), &rms_si));
+    assert_true(fabs(rms_si - g_n * rms) <= 1e-12 * rms_si);
+    assert_non_null(gr_json_get(ch, "rms_m_s2"));
+    assert_non_null(gr_json_get(gr_json_at(gr_json_get(ch, "harmonics"), 0), "amp_peak_m_s2"));
+    /* The summary first: GMBP against OSG recomputed here, 20 log10 of the ratio of the
+     * setups' own band RMS and mesh lines on the output bearing cover y, and the quieter
+     * design named in the page accordingly. */
+    double band[2][2], amp[2][2][2]; /* [design][source], amp [..][order 1, 2] */
+    for (size_t i = 0; i < 2; i++) {
+        const gr_json *st = gr_json_at(gr_json_get(doc, "setups"), i);
+        int d = strcmp(gr_json_string(gr_json_get(st, "design")), "OSG") == 0;
+        for (int src = 0; src < 2; src++) {
+            const gr_json *chs = gr_json_get(gr_json_get(st, src ? "test" : "simulation"),
+                                             "channels");
+            const gr_json *c = NULL;
+            for (size_t k = 0; k < gr_json_size(chs); k++) {
+                const gr_json *e = gr_json_at(chs, k);
+                if (!strcmp(gr_json_string(gr_json_get(e, "location")), "output-bearing-cover")
+                    && !strcmp(gr_json_string(gr_json_get(e, "direction")), "y"))
+                    c = e;
+            }
+            assert_non_null(c);
+            assert_true(gr_json_number(gr_json_get(c, "band_rms_m_s2"), &band[d][src]));
+            for (size_t k = 0; k < 2; k++)
+                assert_true(gr_json_number(
+                    gr_json_get(gr_json_at(gr_json_get(c, "harmonics"), k), "amp_peak_m_s2"),
+                    &amp[d][src][k]));
+        }
+    }
+    const gr_json *cond = gr_json_at(gr_json_get(gr_json_get(doc, "summary"), "conditions"), 0);
+    assert_string_equal(gr_json_string(gr_json_get(cond, "condition")), "1");
+    for (int src = 0; src < 2; src++) {
+        const gr_json *o = gr_json_get(cond, src ? "test" : "simulation");
+        double db = NAN, want = 20 * log10(band[0][src] / band[1][src]);
+        assert_true(gr_json_number(gr_json_get(o, "gmbp_vs_osg_band_rms_db"), &db));
+        assert_true(fabs(db - want) < 1e-9);
+        assert_string_equal(gr_json_string(gr_json_get(o, "quieter")), want < 0 ? "GMBP" : "OSG");
+        for (size_t k = 0; k < 2; k++) {
+            assert_true(gr_json_number(
+                gr_json_get(gr_json_at(gr_json_get(o, "orders"), k), "gmbp_vs_osg_db"), &db));
+            assert_true(fabs(db - 20 * log10(amp[0][src][k] / amp[1][src][k])) < 1e-9);
+        }
+        char line[200];
+        snprintf(line, sizeof line, "Condition 1, %s: <b class=\"quieter\">%s is quieter</b> by "
+                 "%.1f dB", src ? "test" : "simulation", want < 0 ? "GMBP" : "OSG", fabs(want));
+        tu_assert_contains(html, line);
+    }
+    /* The summary comes before anything else of the page. */
+    assert_true(strstr(html, "<section id=\"summary\">") < strstr(html, "<h2>What was run"));
+    /* Verdict colours are the verdicts': claim 3 holds, as expected, so green, unmarked. */
+    tu_assert_contains(html, "<span class=\"v-holds\" data-verdict=\"holds\">holds</span>");
     const gr_json *sw = gr_json_at(gr_json_get(doc, "sweeps"), 0);
     assert_int_equal(gr_json_size(gr_json_get(sw, "designs")), 2);
     assert_int_equal(gr_json_size(gr_json_get(gr_json_at(gr_json_get(sw, "designs"), 0), "points")),

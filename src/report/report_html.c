@@ -28,7 +28,17 @@ html_head(FILE *f, const session *ss)
           "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;"
           "text-align:right}th{background:#eee}td.l,th.l{text-align:left}img{max-width:100%}"
           ".warn{background:#fff3cd;border:1px solid #e0c060;padding:0.6em}"
-          ".ok{color:#176317}.bad{color:#a0101a;font-weight:bold}</style></head><body>\n<h1>", f);
+          ".ok{color:#176317}.bad{color:#a0101a;font-weight:bold}"
+          /* A verdict's colour is the verdict; differing from its expectation is a mark of
+           * its own. */
+          ".v-holds{background:#d8f0d8;color:#145214}.v-fails{background:#f6d5d5;color:#8a1010}"
+          ".v-missing,.v-undecided{background:#e6e6e6;color:#444}"
+          ".v-depends{background:#fbe3b8;color:#7a4a00}"
+          ".differs{border:2px solid #000;font-weight:bold}"
+          "#summary{border:2px solid #446;padding:0.4em 1em;margin:1em 0}"
+          "@media print{@page{size:A4 landscape;margin:12mm}body{max-width:none;margin:0;"
+          "font-size:10pt}img{max-width:100%;page-break-inside:avoid}table{page-break-inside:"
+          "avoid}}</style></head><body>\n<h1>", f);
     if (ss->synthetic)
         fputs("SYNTHETIC STAND-IN: ", f);
     gr_html_text(f, ss->title);
@@ -72,6 +82,120 @@ sweeps_html(FILE *f, const char *dir, const sweeps *w, int *rc)
         if (*rc == GR_OK && w->lyapunov)
             *rc = gr_html_image(f, path, "largest Lyapunov exponent, GMBP and OSG");
     }
+}
+
+/* A dB figure and, for a pair of levels, the word for it. */
+static void
+db_cell(FILE *f, double db)
+{
+    if (isnan(db))
+        fputs("<td>n/a</td>", f);
+    else
+        fprintf(f, "<td>%+.1f</td>", db);
+}
+
+/* The answer first: per condition which design is quieter and by how much, per setup how
+ * far the simulation is from its test, then the verdicts one line each. The same numbers
+ * as summary.json's `summary` (report_summary.c). */
+static void
+summary_html(FILE *f, const session *ss)
+{
+    static const char *const src_name[2] = {"simulation", "test"};
+    report_pair pairs[MAX_SETUPS];
+    size_t np = report_conditions(ss, pairs, MAX_SETUPS);
+    const char *gn = report_design_name(ss, 0), *on = report_design_name(ss, 1);
+    fputs("<section id=\"summary\">\n<h2>Summary</h2>\n", f);
+    fprintf(f, "<p>On the reference channel (%s, %s), in m/s&sup2;; dB = 20 log10(", REPORT_REF_LOCATION,
+            REPORT_REF_DIRECTION);
+    gr_html_text(f, gn);
+    fputs(" / ", f);
+    gr_html_text(f, on);
+    fputs("): negative means the first is quieter.</p>\n<ul>\n", f);
+    int orders = 0;
+    for (size_t i = 0; i < np; i++)
+        for (int src = 0; src < 2; src++) {
+            report_levels g, o;
+            fprintf(f, "<li class=\"verdict-line\" data-condition=\"%s\" data-source=\"%s\">"
+                       "Condition %s, %s: ", pairs[i].condition, src_name[src],
+                    pairs[i].condition, src_name[src]);
+            if (!pairs[i].gmbp || !pairs[i].osg || !report_reference(pairs[i].gmbp, src, &g)
+                || !report_reference(pairs[i].osg, src, &o)) {
+                fputs("no pair of designs to compare.</li>\n", f);
+                continue;
+            }
+            double db = gr_db_ratio(g.band_rms_m_s2, o.band_rms_m_s2);
+            if (isnan(db) || db == 0) {
+                fputs("neither design is quieter", f);
+            } else {
+                fputs("<b class=\"quieter\">", f);
+                gr_html_text(f, db < 0 ? gn : on);
+                fprintf(f, " is quieter</b> by %.1f dB", fabs(db));
+            }
+            fprintf(f, " in band RMS (%.4g against %.4g m/s&sup2;).</li>\n", g.band_rms_m_s2,
+                    o.band_rms_m_s2);
+            orders = g.orders > orders ? g.orders : orders;
+        }
+    fputs("</ul>\n", f);
+    /* One row per order: fits 1000 px whatever the number of conditions. */
+    fputs("<table class=\"summary-orders\"><tr><th class=l>line</th>", f);
+    for (size_t i = 0; i < np; i++)
+        fprintf(f, "<th>cond. %s sim, dB</th><th>cond. %s test, dB</th>", pairs[i].condition,
+                pairs[i].condition);
+    fputs("</tr>\n", f);
+    for (int k = -1; k < orders; k++) {
+        if (k < 0)
+            fputs("<tr><td class=l>band RMS</td>", f);
+        else
+            fprintf(f, "<tr><td class=l>%dx</td>", k + 1);
+        for (size_t i = 0; i < np; i++)
+            for (int src = 0; src < 2; src++) {
+                report_levels g, o;
+                if (!pairs[i].gmbp || !pairs[i].osg || !report_reference(pairs[i].gmbp, src, &g)
+                    || !report_reference(pairs[i].osg, src, &o)) {
+                    db_cell(f, NAN);
+                    continue;
+                }
+                db_cell(f, k < 0 ? gr_db_ratio(g.band_rms_m_s2, o.band_rms_m_s2)
+                        : k < g.orders && k < o.orders
+                            ? gr_db_ratio(g.amp_peak_m_s2[k], o.amp_peak_m_s2[k])
+                            : NAN);
+            }
+        fputs("</tr>\n", f);
+    }
+    fputs("</table>\n<p>Simulation against test, 20 log10(sim / test):</p>\n"
+          "<table class=\"summary-sim-test\"><tr><th class=l>setup</th><th>band RMS, dB</th>",
+          f);
+    for (int k = 0; k < orders; k++)
+        fprintf(f, "<th>%dx, dB</th>", k + 1);
+    fputs("</tr>\n", f);
+    for (size_t i = 0; i < ss->n; i++) {
+        report_levels a, b;
+        if (!report_reference(&ss->s[i], 0, &a) || !report_reference(&ss->s[i], 1, &b))
+            continue;
+        fputs("<tr><td class=l>", f);
+        gr_html_text(f, ss->s[i].label);
+        fputs("</td>", f);
+        db_cell(f, gr_db_ratio(a.band_rms_m_s2, b.band_rms_m_s2));
+        for (int k = 0; k < orders; k++)
+            db_cell(f, k < a.orders ? gr_db_ratio(a.amp_peak_m_s2[k], b.amp_peak_m_s2[k]) : NAN);
+        fputs("</tr>\n", f);
+    }
+    fputs("</table>\n", f);
+    if (ss->ncr) {
+        fputs("<p>Claims of the paper:</p>\n<ul class=\"claims-brief\">\n", f);
+        for (size_t i = 0; i < ss->ncr; i++) {
+            const gr_claim_result *r = &ss->cr[i];
+            const char *v = gr_claim_verdict_name(r->verdict);
+            fprintf(f, "<li>claim %s (%s, %s): <span class=\"v-%s%s\" data-verdict=\"%s\">%s"
+                       "</span>%s ", r->claim->id, gr_claim_source_name(r->source), r->setup, v,
+                    gr_claim_result_differs(r) ? " differs" : "", v, v,
+                    gr_claim_result_differs(r) ? " (differs from its expectation)" : "");
+            gr_html_text(f, r->claim->statement);
+            fputs("</li>\n", f);
+        }
+        fputs("</ul>\n", f);
+    }
+    fputs("</section>\n", f);
 }
 
 /* What was run: the program, the command, each setup's inputs. */
@@ -201,8 +325,10 @@ claims_html(FILE *f, const session *ss)
         fputs("</td><td class=l>", f);
         for (size_t k = 0; k < r->nvalues; k++)
             fprintf(f, "%s %.4g<br>", r->value_names[k], r->values[k]);
-        fprintf(f, "</td><td class=\"l %s\">%s</td><td class=l>%s</td><td class=l>",
-                gr_claim_result_differs(r) ? "bad" : "ok", gr_claim_verdict_name(r->verdict),
+        const char *v = gr_claim_verdict_name(r->verdict);
+        fprintf(f, "</td><td class=\"l v-%s%s\" data-verdict=\"%s\">%s%s</td><td class=l>%s"
+                   "</td><td class=l>", v, gr_claim_result_differs(r) ? " differs" : "", v, v,
+                gr_claim_result_differs(r) ? " &ne; expected" : "",
                 gr_claim_verdict_name(r->expect));
         gr_html_text(f, r->claim->note);
         fputs("</td></tr>\n", f);
@@ -222,6 +348,7 @@ report_write_html(const char *dir, const session *ss, const char *command)
     FILE *f = gr_outfile_stream(o);
     int rc = GR_OK;
     html_head(f, ss);
+    summary_html(f, ss);
     if (ss->synthetic)
         fputs("<p class=\"warn\">The test recordings of this report are <b>synthetic "
               "stand-ins</b> (provenance = synthetic): simulations passed through a stated "

@@ -1,11 +1,13 @@
 /* src/report/report_json.c: summary.json, every number of the report.
  *
- * The title (marked when the test data are synthetic stand-ins), what made it, and per
- * setup its design, condition, config hash and mesh frequency, its simulated and test
+ * The title (marked when the test data are synthetic stand-ins), what made it, the
+ * summary the page opens with (report_summary.c), and per setup its design, condition, config hash and mesh frequency, its simulated and test
  * recordings (provenance, analysis settings, each channel's RMS, band RMS, 1x+2x share,
  * dominant line and harmonics) and their comparison; the bifurcation studies; the measured
  * examples; the claims' verdicts. The claims (claims.h) read this document, so its keys
- * are kept stable.
+ * are kept stable: accelerations are given in m/s^2 under keys ending _m_s2, and for one
+ * release also under their old keys in the channel's unit (`amp_unit`; README, "JSON
+ * keys").
  */
 #include "report_parts.h"
 
@@ -17,16 +19,30 @@
 #include <stdio.h>
 #include <string.h>
 
+/* An acceleration twice for one release, as `gearrig analyze` gives it: in m/s^2 under
+ * key_m_s2, and under the old key in the channel's own unit (named by `amp_unit`), an
+ * alias that claims files and scripts still read (README, "JSON keys"). */
+static void
+add_accel(gr_json *o, const char *key, gr_accel_unit u, double v)
+{
+    char k[64];
+    snprintf(k, sizeof k, "%s_m_s2", key);
+    gr_json_add_number(o, k, gr_accel_to_m_s2(u, v));
+    gr_json_add_number(o, key, v);
+}
+
 static void
 channel_json(gr_json *o, const gr_recording *rec, const gr_analysis_result *a, size_t ch)
 {
     const gr_harmonics *h = &a->raw[ch];
+    gr_accel_unit u = rec->ch[ch].unit;
     gr_json_add_string(o, "name", rec->ch[ch].name);
     gr_json_add_string(o, "location", rec->ch[ch].location);
     gr_json_add_string(o, "direction", rec->ch[ch].direction);
-    gr_json_add_string(o, "unit", gr_accel_unit_name(rec->ch[ch].unit));
-    gr_json_add_number(o, "rms", a->rms_raw[ch]);
-    gr_json_add_number(o, "band_rms", h->band_rms);
+    gr_json_add_string(o, "unit", gr_accel_unit_name(u)); /* old name of amp_unit */
+    gr_json_add_string(o, "amp_unit", gr_accel_unit_name(u));
+    add_accel(o, "rms", u, a->rms_raw[ch]);
+    add_accel(o, "band_rms", u, h->band_rms);
     gr_json_add_number(o, "share_1x_2x", h->share_1x_2x);
     gr_json_add_string(o, "dominant",
                        h->dominant == 1   ? "1x"
@@ -37,7 +53,7 @@ channel_json(gr_json *o, const gr_recording *rec, const gr_analysis_result *a, s
         gr_json *e = gr_json_add_object(hs, NULL);
         gr_json_add_int(e, "order", h->h[k].order);
         gr_json_add_number(e, "freq_hz", h->h[k].found ? h->h[k].freq_hz : NAN);
-        gr_json_add_number(e, "amp_peak", h->h[k].found ? h->h[k].amp_peak : NAN);
+        add_accel(e, "amp_peak", u, h->h[k].found ? h->h[k].amp_peak : NAN);
     }
 }
 
@@ -144,20 +160,25 @@ examples_json(gr_json *exs, const session *ss)
         gr_json_add_string(o, "source", e->rec.source);
         gr_json_add_number(o, "fs_hz", e->rec.fs_hz);
         gr_json_add_int(o, "nfft", (long)e->nfft);
-        gr_json_add_number(o, "mesh_freq", e->mesh);
-        gr_json_add_number(o, "shaft_freq", e->shaft);
+        gr_json_add_number(o, "mesh_freq_hz", e->mesh);
+        gr_json_add_number(o, "shaft_freq_hz", e->shaft);
+        gr_json_add_number(o, "mesh_freq", e->mesh);   /* old key, one release */
+        gr_json_add_number(o, "shaft_freq", e->shaft); /* old key, one release */
         gr_json *chs = gr_json_add_array(o, "channels");
         for (size_t c = 0; c < e->rec.nch; c++) {
             gr_json *cj = gr_json_add_object(chs, NULL);
             gr_json_add_string(cj, "name", e->rec.ch[c].name);
-            gr_json_add_string(cj, "unit", gr_accel_unit_name(e->rec.ch[c].unit));
+            gr_accel_unit u = e->rec.ch[c].unit;
+            gr_json_add_string(cj, "unit", gr_accel_unit_name(u)); /* old name of amp_unit */
+            gr_json_add_string(cj, "amp_unit", gr_accel_unit_name(u));
             gr_json *hs = gr_json_add_array(cj, "harmonics");
             for (size_t k = 0; k < e->h[c].n; k++) {
+                const gr_harmonic *g = &e->h[c].h[k];
                 gr_json *h = gr_json_add_object(hs, NULL);
-                gr_json_add_int(h, "order", e->h[c].h[k].order);
-                gr_json_add_number(h, "freq", e->h[c].h[k].found ? e->h[c].h[k].freq_hz : NAN);
-                gr_json_add_number(h, "amp_peak",
-                                   e->h[c].h[k].found ? e->h[c].h[k].amp_peak : NAN);
+                gr_json_add_int(h, "order", g->order);
+                gr_json_add_number(h, "freq_hz", g->found ? g->freq_hz : NAN);
+                gr_json_add_number(h, "freq", g->found ? g->freq_hz : NAN); /* old key */
+                add_accel(h, "amp_peak", u, g->found ? g->amp_peak : NAN);
             }
         }
     }
@@ -175,6 +196,7 @@ report_summary(gr_json *root, const session *ss, const char *command, const char
     gr_json_add_string(root, "generated_by", "gearrig " GR_VERSION);
     gr_json_add_string(root, "command", command);
     gr_json_add_string(root, "session", ss->path);
+    report_summary_json(gr_json_add_object(root, "summary"), ss);
     setups_json(gr_json_add_array(root, "setups"), ss, tmp, dest);
     if (ss->sw)
         sweeps_json(gr_json_add_array(root, "sweeps"), ss->sw);

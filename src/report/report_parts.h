@@ -127,6 +127,28 @@ void report_summary(gr_json *root, const session *ss, const char *command, const
 void report_claims(gr_json *root, session *ss);
 int report_write_summary(const char *dir, const gr_json *root);
 
+/* report_summary.c: the summary the report opens with, on the reference channel. */
+#define REPORT_REF_LOCATION "output-bearing-cover"
+#define REPORT_REF_DIRECTION "y"
+typedef struct {
+    double band_rms_m_s2;
+    double amp_peak_m_s2[GR_HARM_MAX_ORDERS];
+    int orders;
+} report_levels;
+typedef struct {
+    const char *condition;
+    const setup *gmbp, *osg; /* NULL when the session has no such setup */
+} report_pair;
+/* The GMBP's design name (osg 0) or the OSG's (osg 1). */
+const char *report_design_name(const session *ss, int osg);
+/* The reference channel's levels in m/s^2, of the simulation (src 0) or the test (1);
+ * false when the setup's recordings lack that channel. */
+bool report_reference(const setup *s, int src, report_levels *out);
+/* The conditions in order of first appearance, each with its GMBP and OSG setups. */
+size_t report_conditions(const session *ss, report_pair *out, size_t max);
+/* summary.json's `summary` object (o) from those. */
+void report_summary_json(gr_json *o, const session *ss);
+
 /* report_html.c: index.html in dir. */
 int report_write_html(const char *dir, const session *ss, const char *command);
 
