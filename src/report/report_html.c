@@ -1,8 +1,10 @@
 /* src/report/report_html.c: the report's index.html, self-contained (figures embedded).
  *
- * The title (marked when the test data are synthetic stand-ins), what was run, per setup
- * the comparison of simulation and test channel by channel (band RMS, 1x-5x, ratios and
- * dB, the dominant line) with its spectra and time signals, the two designs' 1x and 2x
+ * The title (marked when the test data are synthetic stand-ins), the summary first (which
+ * design is quieter, by how many dB; the verdicts one line each), what was run, per setup
+ * the comparison of simulation and test channel by channel (a small table each, one row
+ * per line: band RMS, 1x-5x, the dominant line; sim, test, dB) with its spectra and time
+ * signals, the two designs' 1x and 2x
  * side by side, the bifurcation studies, the measured examples and the claims' verdicts.
  */
 #include "report_parts.h"
@@ -27,6 +29,8 @@ html_head(FILE *f, const session *ss)
     fputs("</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}"
           "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;"
           "text-align:right}th{background:#eee}td.l,th.l{text-align:left}img{max-width:100%}"
+          "table{max-width:100%}td.l{overflow-wrap:anywhere}caption{font-weight:bold}"
+          ".tables{display:flex;flex-wrap:wrap;gap:0 1.5em}"
           ".warn{background:#fff3cd;border:1px solid #e0c060;padding:0.6em}"
           ".ok{color:#176317}.bad{color:#a0101a;font-weight:bold}"
           /* A verdict's colour is the verdict; differing from its expectation is a mark of
@@ -231,28 +235,26 @@ setup_html(FILE *f, const char *dir, const setup *s)
     report_setup_slug(s, slug, sizeof slug);
     fputs("<h2>", f);
     gr_html_text(f, s->label);
-    fprintf(f, "</h2>\n<p>mesh frequency %.4f Hz</p>\n<table><tr><th class=l>channel</th>"
-               "<th>band RMS sim</th><th>band RMS test</th><th>dB</th>", s->mesh_hz);
-    for (int k = 1; k <= 5; k++)
-        fprintf(f, "<th>%dx sim</th><th>%dx test</th><th>ratio</th><th>dB</th>", k, k);
-    fputs("<th>dominant sim / test</th></tr>\n", f);
+    /* One small table per channel, one row per line (sim / test / dB): each fits a narrow
+     * column, and they wrap side by side, so the page fits 1000 px and A4 landscape. */
+    fprintf(f, "</h2>\n<p>mesh frequency %.4f Hz</p>\n<div class=\"tables\">\n", s->mesh_hz);
     for (size_t c = 0; c < s->cmp.n; c++) {
         const gr_compare_channel *cc = &s->cmp.ch[c];
-        fprintf(f, "<tr><td class=l>%s %s</td><td>%.4g</td><td>%.4g</td><td>%+.2f</td>",
+        fprintf(f, "<table class=\"channel\"><caption>%s %s</caption><tr><th class=l>line</th>"
+                   "<th>sim</th><th>test</th><th>dB</th></tr>\n<tr><td class=l>band RMS</td>"
+                   "<td>%.4g</td><td>%.4g</td><td>%+.2f</td></tr>\n",
                 cc->location, cc->direction, cc->band_rms_a, cc->band_rms_b, cc->band_rms_db);
-        for (int k = 0; k < 5; k++) {
-            bool in = k < cc->orders;
-            fprintf(f, "<td>%.4g</td><td>%.4g</td><td>%.3f</td><td>%+.2f</td>",
-                    in ? cc->amp_a[k] : NAN, in ? cc->amp_b[k] : NAN, in ? cc->ratio[k] : NAN,
-                    in ? cc->diff_db[k] : NAN);
-        }
+        for (int k = 0; k < cc->orders && k < 5; k++)
+            fprintf(f, "<tr><td class=l>%dx</td><td>%.4g</td><td>%.4g</td><td>%+.2f</td></tr>\n",
+                    k + 1, cc->amp_a[k], cc->amp_b[k], cc->diff_db[k]);
         /* 0: neither line stands above its noise floor (analysis.h). */
         static const char *const dom[] = {"unknown", "1x", "2x"};
-        fprintf(f, "<td>%s / %s</td></tr>\n", dom[cc->dominant_a == 1 || cc->dominant_a == 2
-                                                       ? cc->dominant_a : 0],
+        fprintf(f, "<tr><td class=l>dominant</td><td>%s</td><td>%s</td><td></td></tr></table>\n",
+                dom[cc->dominant_a == 1 || cc->dominant_a == 2 ? cc->dominant_a : 0],
                 dom[cc->dominant_b == 1 || cc->dominant_b == 2 ? cc->dominant_b : 0]);
     }
-    fputs("</table><p>Amplitudes in m/s&sup2; (peak); band RMS over 0-1600 Hz.</p>\n", f);
+    fputs("</div><p>Amplitudes in m/s&sup2; (peak); band RMS over 0-1600 Hz; dB = 20 "
+          "log10(sim / test).</p>\n", f);
     for (size_t w = 0; w < s->cmp.nwarnings; w++) { /* converted units, bands that differ */
         fputs("<p class=warn>", f);
         gr_html_text(f, s->cmp.warnings[w]);
