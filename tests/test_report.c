@@ -11,7 +11,12 @@
  * before anything is computed and left as it was. Sessions that name a missing file, or two
  * setups of one design and condition, are refused at once naming the session's line. The
  * report folder gets the umask's mode, and its recorded command can be pasted into a shell.
+ * SVG figures are written only with --svg; progress goes to stderr only when it is a
+ * terminal (a pseudo-terminal here), one line per setup and study and the total at the end,
+ * and --quiet silences it.
  */
+#define _XOPEN_SOURCE 700 /* posix_openpt */
+
 #include "testutil.h"
 
 #include "gearrig/json.h"
@@ -19,6 +24,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 
 static const char *
@@ -73,6 +79,8 @@ test_report_writes_every_figure_and_its_numbers_and_claims_guard_the_verdicts(vo
     if (r.status != 0)
         fail_msg("report failed: %s", r.err);
     tu_assert_contains(r.out, "SYNTHETIC STAND-IN");
+    /* No progress: stderr is a pipe here, not a terminal. */
+    assert_null(strstr(r.err, "gearrig report: ["));
     tu_run_free(&r);
     assert_null(tu_read(tu_path(dir, "out/stale.txt")));
     char *html = tu_read(tu_path(dir, "out/index.html"));
@@ -86,14 +94,16 @@ test_report_writes_every_figure_and_its_numbers_and_claims_guard_the_verdicts(vo
     assert_int_equal(images, 2 * 4 + 2 + 1 + 1);
     tu_assert_contains(html, "Bifurcation studies");
     const char *files[] = {"out/summary.json", "out/spectra-gmbp-1.csv", "out/spectra-osg-1.csv",
-                           "out/bars.png", "out/bars.svg", "out/spectrum-gmbp-1-3.svg",
-                           "out/time-osg-1.png"};
+                           "out/bars.png", "out/spectrum-gmbp-1-3.png", "out/time-osg-1.png"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         char *b = tu_read(tu_path(dir, files[i]));
         if (!b)
             fail_msg("missing %s", files[i]);
         free(b);
     }
+    /* No SVG without --svg: the page embeds PNG. */
+    assert_null(tu_read(tu_path(dir, "out/bars.svg")));
+    assert_null(tu_read(tu_path(dir, "out/spectrum-gmbp-1-3.svg")));
     /* The summary's numbers are the ones the HTML table shows (printed to 4 digits). */
     char *text = tu_read(tu_path(dir, "out/summary.json"));
     gr_json *doc = gr_json_parse(text);
@@ -633,6 +643,96 @@ test_a_g_recording_is_shown_in_m_s2_in_the_spectra_csv(void **state)
     tu_rmdir(dir);
 }
 
+/* Run `gearrig report session -o out [flag]` with stderr on a pseudo-terminal; what the
+ * terminal received, and the exit status in *status. */
+static char *
+report_on_a_terminal(const char *session, const char *out, const char *flag, int *status)
+{
+    int m = posix_openpt(O_RDWR | O_NOCTTY);
+    assert_true(m >= 0);
+    assert_int_equal(grantpt(m), 0);
+    assert_int_equal(unlockpt(m), 0);
+    const char *name = ptsname(m);
+    assert_non_null(name);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int sl = open(name, O_RDWR | O_NOCTTY);
+        int nul = open("/dev/null", O_RDWR);
+        if (sl < 0 || nul < 0 || dup2(sl, 2) < 0 || dup2(nul, 1) < 0 || dup2(nul, 0) < 0)
+            _exit(126);
+        close(m);
+        execl(tu_program(), tu_program(), "report", session, "-o", out, flag, (char *)NULL);
+        _exit(127);
+    }
+    size_t len = 0, cap = 1 << 16;
+    char *buf = malloc(cap);
+    assert_non_null(buf);
+    for (;;) { /* until the terminal's last writer closes it (EIO on Linux) */
+        ssize_t k = read(m, buf + len, cap - 1 - len);
+        if (k <= 0 && !(k < 0 && errno == EINTR))
+            break;
+        if (k > 0)
+            len += (size_t)k;
+        assert_true(len < cap - 1);
+    }
+    buf[len] = '\0';
+    close(m);
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    *status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    return buf;
+}
+
+static void
+test_progress_on_a_terminal_unless_quiet_and_svg_only_when_asked(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    const char *s = session(dir);
+    claims_file(dir, "holds");
+    char out[600];
+    snprintf(out, sizeof out, "%s/out", dir);
+    int status = -1;
+    char *tty = report_on_a_terminal(s, out, "--svg", &status);
+    if (status != 0)
+        fail_msg("report failed: %s", tty);
+    /* One line per setup and per design of the study, in order, then the total. */
+    const char *want[] = {"setup 1/2 (GMBP 1) simulated, analysed and compared",
+                          "setup 2/2 (OSG 1) simulated, analysed and compared",
+                          "study 1/1 (damping) swept for GMBP: 2 points",
+                          "study 1/1 (damping) swept for OSG: 2 points",
+                          "summary.json and index.html written; verdicts: 1",
+                          "gearrig report: done in "};
+    const char *at = tty;
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+        const char *p = strstr(at, want[i]);
+        if (!p)
+            fail_msg("not on the terminal, or out of order: '%s' in\n%s", want[i], tty);
+        at = p;
+    }
+    /* The page weight is index.html's size, in MB to 2 decimals. */
+    struct stat st;
+    assert_int_equal(stat(tu_path(dir, "out/index.html"), &st), 0);
+    char weight[64];
+    snprintf(weight, sizeof weight, "index.html %.2f MB", (double)st.st_size / 1e6);
+    tu_assert_contains(tty, weight);
+    free(tty);
+    char *b = tu_read(tu_path(dir, "out/bars.svg")); /* --svg: beside the PNG */
+    assert_non_null(b);
+    tu_assert_contains(b, "</svg>");
+    free(b);
+    b = tu_read(tu_path(dir, "out/spectrum-gmbp-1-3.svg"));
+    assert_non_null(b);
+    free(b);
+    tty = report_on_a_terminal(s, out, "--quiet", &status);
+    assert_int_equal(status, 0);
+    assert_string_equal(tty, "");
+    free(tty);
+    free((void *)(uintptr_t)s);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -650,6 +750,7 @@ main(void)
         cmocka_unit_test(test_a_missing_input_is_refused_before_computing_naming_the_session_line),
         cmocka_unit_test(
             test_the_report_folder_follows_the_umask_and_its_command_can_be_pasted_back),
+        cmocka_unit_test(test_progress_on_a_terminal_unless_quiet_and_svg_only_when_asked),
     };
     return cmocka_run_group_tests_name("report", tests, NULL, NULL);
 }

@@ -12,7 +12,7 @@
  * bifurcation studies for each design (sweep.h), and the claims judged on the numbers
  * (claims.h). The folder gets index.html (self-contained: figures embedded),
  * summary.json (every number of the report), one spectra CSV per setup, the simulated
- * recordings under sim/, and the figures as PNG and SVG. It is written into a temporary
+ * recordings under sim/, and the figures as PNG (and SVG with cfg.svg). It is written into a temporary
  * folder beside the destination, which replaces the previous report only when complete
  * and only when the destination may be replaced (replace.h): an interrupted or failed
  * run leaves the previous report as it was.
@@ -27,6 +27,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 typedef struct gr_session gr_session; /* opaque */
 
@@ -49,6 +50,9 @@ typedef struct {
     const char *dest;    /* the report folder; NULL: reports/<session name>, reports/
                           * made when absent */
     const char *command; /* how the report was made, recorded in summary.json and the HTML */
+    bool svg;            /* each figure as SVG too, beside its PNG (the page embeds PNG) */
+    FILE *progress;      /* a line per long step (setup, example, study, with the seconds
+                          * since the start); NULL: silent */
 } gr_report_cfg;
 
 typedef struct {
@@ -59,6 +63,8 @@ typedef struct {
     size_t nsetups;
     size_t nclaims;      /* verdicts */
     size_t claims_differ; /* verdicts that differ from their expectation */
+    size_t page_bytes;   /* index.html's size */
+    double elapsed_s;    /* the run's time, wall clock */
 } gr_report;
 
 /* Build the report of a loaded session (see above). On failure the previous report is

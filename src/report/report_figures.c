@@ -23,7 +23,7 @@
 /* The spectra of the matched channels of a setup, simulation and test, as one CSV, and
  * one figure per channel. */
 int
-report_spectra(const char *dir, const setup *s, const char *slug)
+report_spectra(const char *dir, const setup *s, const char *slug, bool svg_too)
 {
     const gr_analysis_result *a = gr_analysis_get(s->an_sim), *b = gr_analysis_get(s->an_test);
     size_t n = a->lines + 1 < b->lines + 1 ? a->lines + 1 : b->lines + 1;
@@ -92,7 +92,7 @@ report_spectra(const char *dir, const setup *s, const char *slug)
                          .vlines = vl, .vlabels = vlab, .nvlines = 2};
         snprintf(png, sizeof png, "%s/spectrum-%s-%zu.png", dir, slug, i);
         snprintf(svg, sizeof svg, "%s/spectrum-%s-%zu.svg", dir, slug, i);
-        rc = gr_plot_lines(png, svg, &c, ser, 2);
+        rc = gr_plot_lines(png, svg_too ? svg : NULL, &c, ser, 2);
     }
     free(freq);
     free(sa);
@@ -122,7 +122,7 @@ read_channel(const gr_recording *rec, size_t ch, double *out, size_t n)
 /* Time signals of the output bearing cover, y (Figs. 29-32): test raw and wavelet-denoised,
  * and the simulation, over the first 0.1 s. */
 int
-report_time_figure(const char *dir, const setup *s, const char *slug, bool *made)
+report_time_figure(const char *dir, const setup *s, const char *slug, bool svg_too, bool *made)
 {
     *made = false;
     size_t ca = (size_t)-1, cb = 0;
@@ -167,7 +167,7 @@ report_time_figure(const char *dir, const setup *s, const char *slug, bool *made
                          .xmin = NAN, .xmax = NAN, .ymin = NAN, .ymax = NAN};
         snprintf(png, sizeof png, "%s/time-%s.png", dir, slug);
         snprintf(svg, sizeof svg, "%s/time-%s.svg", dir, slug);
-        rc = gr_plot_lines(png, svg, &c, ser, 3);
+        rc = gr_plot_lines(png, svg_too ? svg : NULL, &c, ser, 3);
         *made = rc == GR_OK;
     }
     free(x);
@@ -178,7 +178,7 @@ report_time_figure(const char *dir, const setup *s, const char *slug, bool *made
 }
 
 int
-report_bars_figure(const char *dir, const session *ss)
+report_bars_figure(const char *dir, const session *ss, bool svg_too)
 {
     /* Per setup, the output bearing cover y: 1x and 2x of simulation and test. */
     const char *cats[MAX_SETUPS];
@@ -216,11 +216,11 @@ report_bars_figure(const char *dir, const session *ss)
                      .ylabel = "acceleration, peak [m/s#u2#d]",
                      .note = ss->synthetic ? "test: SYNTHETIC STAND-IN" : NULL,
                      .xmin = NAN, .xmax = NAN, .ymin = NAN, .ymax = NAN};
-    return gr_plot_bars(png, svg, &c, cats, nc, groups, 4, w);
+    return gr_plot_bars(png, svg_too ? svg : NULL, &c, cats, nc, groups, 4, w);
 }
 
 int
-report_sweep_figures(const char *dir, const sweeps *w, size_t i)
+report_sweep_figures(const char *dir, const sweeps *w, size_t i, bool svg_too)
 {
     const sweep_def *d = &w->sw[i];
     gr_plot_series bif[MAX_DESIGNS], lam[MAX_DESIGNS];
@@ -241,21 +241,21 @@ report_sweep_figures(const char *dir, const sweeps *w, size_t i)
                      "mesh period", .xmin = NAN, .xmax = NAN, .ymin = NAN, .ymax = NAN};
     snprintf(png, sizeof png, "%s/bifurcation-%zu.png", dir, i);
     snprintf(svg, sizeof svg, "%s/bifurcation-%zu.svg", dir, i);
-    int rc = gr_plot_lines(png, svg, &c, bif, w->ndesigns);
+    int rc = gr_plot_lines(png, svg_too ? svg : NULL, &c, bif, w->ndesigns);
     if (rc == GR_OK && nl > 0) {
         snprintf(title, sizeof title, "largest Lyapunov exponent: %s", d->label);
         c.title = title;
         c.ylabel = "lambda_max per mesh period";
         snprintf(png, sizeof png, "%s/lyapunov-%zu.png", dir, i);
         snprintf(svg, sizeof svg, "%s/lyapunov-%zu.svg", dir, i);
-        rc = gr_plot_lines(png, svg, &c, lam, nl);
+        rc = gr_plot_lines(png, svg_too ? svg : NULL, &c, lam, nl);
     }
     return rc;
 }
 
 /* One figure of a measured example: every channel's spectrum, the mesh orders marked. */
 int
-report_example_figure(const char *dir, const example *e, size_t index)
+report_example_figure(const char *dir, const example *e, size_t index, bool svg_too)
 {
     size_t bins = e->nfft / 2 + 1, nch = e->rec.nch;
     double *freq = malloc(bins * sizeof *freq);
@@ -284,7 +284,7 @@ report_example_figure(const char *dir, const example *e, size_t index)
                           .xmin = 0.0, .xmax = 4.6 * e->mesh, .ymin = NAN, .ymax = NAN,
                           .logy = true, .vlines = vl, .vlabels = vlab,
                           .nvlines = EXAMPLE_ORDERS};
-        rc = gr_plot_lines(png, svg, &pc, ser, nch);
+        rc = gr_plot_lines(png, svg_too ? svg : NULL, &pc, ser, nch);
     }
     free(freq);
     return rc;

@@ -105,6 +105,10 @@ struct gr_session {
     gr_claims *claims_set;       /* loaded when claims[0] */
     gr_claim_result *cr;         /* the verdicts, once judged */
     size_t ncr;
+    /* Of the run under way (gr_report_cfg): */
+    bool svg;                    /* SVG figures beside the PNG */
+    FILE *progress;              /* a line per long step, NULL: none */
+    double t0_s;                 /* when the run began (monotonic clock) */
 };
 typedef struct gr_session session;
 
@@ -112,12 +116,13 @@ typedef struct gr_session session;
 /* <design>-<condition>, lower case: the name of a setup's outputs. */
 void report_setup_slug(const setup *s, char *out, size_t n);
 
-/* report_figures.c: each writes its PNG and SVG into dir. */
-int report_spectra(const char *dir, const setup *s, const char *slug);
-int report_time_figure(const char *dir, const setup *s, const char *slug, bool *made);
-int report_bars_figure(const char *dir, const session *ss);
-int report_sweep_figures(const char *dir, const sweeps *w, size_t i);
-int report_example_figure(const char *dir, const example *e, size_t index);
+/* report_figures.c: each writes its PNG into dir, and its SVG beside it when svg_too. */
+int report_spectra(const char *dir, const setup *s, const char *slug, bool svg_too);
+int report_time_figure(const char *dir, const setup *s, const char *slug, bool svg_too,
+                       bool *made);
+int report_bars_figure(const char *dir, const session *ss, bool svg_too);
+int report_sweep_figures(const char *dir, const sweeps *w, size_t i, bool svg_too);
+int report_example_figure(const char *dir, const example *e, size_t index, bool svg_too);
 
 /* report_json.c: summary.json's document (root, an object, filled in); tmp is the folder
  * being built, dest where it goes (the paths recorded name dest). */

@@ -22,10 +22,35 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
+
+static double
+now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* One line of progress (report.h: gr_report_cfg.progress), with the time since the start. */
+static void
+progress(const session *ss, const char *fmt, ...)
+{
+    if (!ss->progress)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(ss->progress, "gearrig report: [%6.1f s] ", now_s() - ss->t0_s);
+    vfprintf(ss->progress, fmt, ap);
+    fputc('\n', ss->progress);
+    fflush(ss->progress);
+    va_end(ap);
+}
 
 /* Run one sweep of one design and keep what the report shows. */
 static int
@@ -97,10 +122,14 @@ run_sweeps(session *ss, const char *dir)
     sweeps *w = ss->sw;
     int rc = GR_OK;
     for (size_t i = 0; i < w->n && rc == GR_OK; i++) {
-        for (size_t k = 0; k < w->ndesigns && rc == GR_OK; k++)
+        for (size_t k = 0; k < w->ndesigns && rc == GR_OK; k++) {
             rc = run_sweep(w, &w->sw[i], k, w->name[k], sizeof w->name[k]);
+            if (rc == GR_OK)
+                progress(ss, "study %zu/%zu (%s) swept for %s: %zu points", i + 1, w->n,
+                         w->sw[i].label, w->name[k], w->sw[i].run[k].n);
+        }
         if (rc == GR_OK)
-            rc = report_sweep_figures(dir, w, i);
+            rc = report_sweep_figures(dir, w, i, ss->svg);
     }
     return rc;
 }
@@ -205,21 +234,26 @@ build(session *ss, const char *tmp, const char *dest, const char *command, gr_js
         ss->synthetic = ss->synthetic || s->rec_test.provenance == GR_PROVENANCE_SYNTHETIC;
         char slug[96];
         report_setup_slug(s, slug, sizeof slug);
-        rc = report_spectra(tmp, s, slug);
+        rc = report_spectra(tmp, s, slug, ss->svg);
         if (rc == GR_OK)
-            rc = report_time_figure(tmp, s, slug, &s->has_time);
+            rc = report_time_figure(tmp, s, slug, ss->svg, &s->has_time);
+        if (rc == GR_OK)
+            progress(ss, "setup %zu/%zu (%s) simulated, analysed and compared", i + 1, ss->n,
+                     s->label);
     }
     for (size_t i = 0; i < ss->nex && rc == GR_OK; i++) {
         rc = run_example(&ss->ex[i]);
         if (rc == GR_OK)
-            rc = report_example_figure(tmp, &ss->ex[i], i);
+            rc = report_example_figure(tmp, &ss->ex[i], i, ss->svg);
+        if (rc == GR_OK)
+            progress(ss, "example %zu/%zu (%s) analysed", i + 1, ss->nex, ss->ex[i].label);
         if (rc != GR_OK)
             gr_error_prefix(rc, "%s [%s]", ss->path, ss->ex[i].label);
     }
     if (rc == GR_OK && ss->sw && (rc = run_sweeps(ss, tmp)) != GR_OK)
         gr_error_prefix(rc, "%s", ss->sweeps_path);
     if (rc == GR_OK)
-        rc = report_bars_figure(tmp, ss);
+        rc = report_bars_figure(tmp, ss, ss->svg);
     if (rc == GR_OK) {
         report_summary(root, ss, command, tmp, dest);
         report_claims(root, ss);
@@ -227,6 +261,8 @@ build(session *ss, const char *tmp, const char *dest, const char *command, gr_js
     }
     if (rc == GR_OK)
         rc = report_write_html(tmp, ss, command);
+    if (rc == GR_OK)
+        progress(ss, "summary.json and index.html written; verdicts: %zu", ss->ncr);
     return rc;
 }
 
@@ -244,6 +280,9 @@ int
 gr_report_run(gr_session *ss, const gr_report_cfg *cfg, gr_report *out)
 {
     memset(out, 0, sizeof *out);
+    ss->t0_s = now_s();
+    ss->svg = cfg->svg;
+    ss->progress = cfg->progress;
     char dest[2048], tmp[2100];
     int len = cfg->dest ? snprintf(dest, sizeof dest, "%s", cfg->dest)
                         : snprintf(dest, sizeof dest, "reports/%s", ss->name);
@@ -273,6 +312,13 @@ gr_report_run(gr_session *ss, const gr_report_cfg *cfg, gr_report *out)
         gr_replace_abort(tmp);
     if (rc == GR_OK && !(out->dest = strdup(dest)))
         rc = gr_error(GR_ENOMEM, "out of memory: '%s'", dest);
+    if (rc == GR_OK) { /* the page's weight: what a reader downloads */
+        char page[2100];
+        struct stat st;
+        snprintf(page, sizeof page, "%s/index.html", dest);
+        out->page_bytes = stat(page, &st) == 0 ? (size_t)st.st_size : 0;
+    }
+    out->elapsed_s = now_s() - ss->t0_s;
     out->title = ss->title;
     out->synthetic = ss->synthetic;
     out->nsetups = ss->n;
