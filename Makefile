@@ -121,7 +121,7 @@ $(DEPS_INSTALL_OK): $(DEPS_LIST) mk/check-deps.sh
 	@touch $@
 
 deps:
-	@GR_DEPS_ROLES='build test install format fuzz bench mpi' sh mk/check-deps.sh --install $(CC)
+	@GR_DEPS_ROLES='build test install format fuzz bench mpi browser' sh mk/check-deps.sh --install $(CC)
 
 $(BUILD)/%.o: %.c | $(DEPS_OK)
 	@mkdir -p $(@D)
@@ -147,8 +147,11 @@ test-run: $(LIBA) $(PROG) $(TEST_BIN)
 	@GEARRIG=$(PROG) GEARRIG_MAKE_VARS='BUILD=$(BUILD) SAN=$(SAN) CC=$(CC) WERROR=$(WERROR)' \
 	    sh mk/run-tests.sh $(TEST_BIN)
 
+# The browser (mk/deps.txt) is installed where it can be; without it its test is skipped.
 check:
 	@GR_DEPS_ROLES='build test install' sh mk/check-deps.sh --install $(CC)
+	@GR_DEPS_ROLES=browser sh mk/check-deps.sh --install $(CC) >/dev/null 2>&1 \
+	    || echo "gearrig: no chromium: the browser test of the report is skipped" >&2
 	@$(MAKE) --no-print-directory test-run
 
 # The test programs alone (built, not run).

@@ -35,7 +35,7 @@ html_head(FILE *f, const session *ss)
           ".ok{color:#176317}.bad{color:#a0101a;font-weight:bold}"
           /* A verdict's colour is the verdict; differing from its expectation is a mark of
            * its own. */
-          ".v-holds{background:#d8f0d8;color:#145214}.v-fails{background:#f6d5d5;color:#8a1010}"
+          ".v-holds{background:#c6e9c6;color:#145214}.v-fails{background:#f4c2c2;color:#8a1010}"
           ".v-missing,.v-undecided{background:#e6e6e6;color:#444}"
           ".v-depends{background:#fbe3b8;color:#7a4a00}"
           ".differs{border:2px solid #000;font-weight:bold}"
