@@ -11,7 +11,12 @@
  * before anything is computed and left as it was. Sessions that name a missing file, or two
  * setups of one design and condition, are refused at once naming the session's line. The
  * report folder gets the umask's mode, and its recorded command can be pasted into a shell.
+ * SVG figures are written only with --svg; progress goes to stderr only when it is a
+ * terminal (a pseudo-terminal here), one line per setup and study and the total at the end,
+ * and --quiet silences it.
  */
+#define _XOPEN_SOURCE 700 /* posix_openpt */
+
 #include "testutil.h"
 
 #include "gearrig/json.h"
@@ -19,6 +24,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 
 static const char *
@@ -73,6 +79,8 @@ test_report_writes_every_figure_and_its_numbers_and_claims_guard_the_verdicts(vo
     if (r.status != 0)
         fail_msg("report failed: %s", r.err);
     tu_assert_contains(r.out, "SYNTHETIC STAND-IN");
+    /* No progress: stderr is a pipe here, not a terminal. */
+    assert_null(strstr(r.err, "gearrig report: ["));
     tu_run_free(&r);
     assert_null(tu_read(tu_path(dir, "out/stale.txt")));
     char *html = tu_read(tu_path(dir, "out/index.html"));
@@ -86,14 +94,16 @@ test_report_writes_every_figure_and_its_numbers_and_claims_guard_the_verdicts(vo
     assert_int_equal(images, 2 * 4 + 2 + 1 + 1);
     tu_assert_contains(html, "Bifurcation studies");
     const char *files[] = {"out/summary.json", "out/spectra-gmbp-1.csv", "out/spectra-osg-1.csv",
-                           "out/bars.png", "out/bars.svg", "out/spectrum-gmbp-1-3.svg",
-                           "out/time-osg-1.png"};
+                           "out/bars.png", "out/spectrum-gmbp-1-3.png", "out/time-osg-1.png"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         char *b = tu_read(tu_path(dir, files[i]));
         if (!b)
             fail_msg("missing %s", files[i]);
         free(b);
     }
+    /* No SVG without --svg: the page embeds PNG. */
+    assert_null(tu_read(tu_path(dir, "out/bars.svg")));
+    assert_null(tu_read(tu_path(dir, "out/spectrum-gmbp-1-3.svg")));
     /* The summary's numbers are the ones the HTML table shows (printed to 4 digits). */
     char *text = tu_read(tu_path(dir, "out/summary.json"));
     gr_json *doc = gr_json_parse(text);
@@ -105,6 +115,61 @@ test_report_writes_every_figure_and_its_numbers_and_claims_guard_the_verdicts(vo
     char cell[64];
     snprintf(cell, sizeof cell, "<td>%.4g</td>", rms);
     tu_assert_contains(html, cell);
+    /* Keys with units beside the old ones: m/s^2, or g times standard gravity. */
+    const char *unit = gr_json_string(gr_json_get(ch, "amp_unit"));
+    assert_non_null(unit);
+    double rms_si = NAN, g_n = strcmp(unit, "g") == 0 ? 9.80665 : 1.0;
+    assert_true(gr_json_number(gr_json_get(ch, "band_rms_m_s2"), &rms_si));
+    assert_true(fabs(rms_si - g_n * rms) <= 1e-12 * rms_si);
+    assert_non_null(gr_json_get(ch, "rms_m_s2"));
+    assert_non_null(gr_json_get(gr_json_at(gr_json_get(ch, "harmonics"), 0), "amp_peak_m_s2"));
+    /* The summary first: GMBP against OSG recomputed here, 20 log10 of the ratio of the
+     * setups' own band RMS and mesh lines on the output bearing cover y, and the quieter
+     * design named in the page accordingly. */
+    double band[2][2], amp[2][2][2]; /* [design][source], amp [..][order 1, 2] */
+    for (size_t i = 0; i < 2; i++) {
+        const gr_json *st = gr_json_at(gr_json_get(doc, "setups"), i);
+        int d = strcmp(gr_json_string(gr_json_get(st, "design")), "OSG") == 0;
+        for (int src = 0; src < 2; src++) {
+            const gr_json *chs = gr_json_get(gr_json_get(st, src ? "test" : "simulation"),
+                                             "channels");
+            const gr_json *c = NULL;
+            for (size_t k = 0; k < gr_json_size(chs); k++) {
+                const gr_json *e = gr_json_at(chs, k);
+                if (!strcmp(gr_json_string(gr_json_get(e, "location")), "output-bearing-cover")
+                    && !strcmp(gr_json_string(gr_json_get(e, "direction")), "y"))
+                    c = e;
+            }
+            assert_non_null(c);
+            assert_true(gr_json_number(gr_json_get(c, "band_rms_m_s2"), &band[d][src]));
+            for (size_t k = 0; k < 2; k++)
+                assert_true(gr_json_number(
+                    gr_json_get(gr_json_at(gr_json_get(c, "harmonics"), k), "amp_peak_m_s2"),
+                    &amp[d][src][k]));
+        }
+    }
+    const gr_json *cond = gr_json_at(gr_json_get(gr_json_get(doc, "summary"), "conditions"), 0);
+    assert_string_equal(gr_json_string(gr_json_get(cond, "condition")), "1");
+    for (int src = 0; src < 2; src++) {
+        const gr_json *o = gr_json_get(cond, src ? "test" : "simulation");
+        double db = NAN, want = 20 * log10(band[0][src] / band[1][src]);
+        assert_true(gr_json_number(gr_json_get(o, "gmbp_vs_osg_band_rms_db"), &db));
+        assert_true(fabs(db - want) < 1e-9);
+        assert_string_equal(gr_json_string(gr_json_get(o, "quieter")), want < 0 ? "GMBP" : "OSG");
+        for (size_t k = 0; k < 2; k++) {
+            assert_true(gr_json_number(
+                gr_json_get(gr_json_at(gr_json_get(o, "orders"), k), "gmbp_vs_osg_db"), &db));
+            assert_true(fabs(db - 20 * log10(amp[0][src][k] / amp[1][src][k])) < 1e-9);
+        }
+        char line[200];
+        snprintf(line, sizeof line, "Condition 1, %s: <b class=\"quieter\">%s is quieter</b> by "
+                 "%.1f dB", src ? "test" : "simulation", want < 0 ? "GMBP" : "OSG", fabs(want));
+        tu_assert_contains(html, line);
+    }
+    /* The summary comes before anything else of the page. */
+    assert_true(strstr(html, "<section id=\"summary\">") < strstr(html, "<h2>What was run"));
+    /* Verdict colours are the verdicts': claim 3 holds, as expected, so green, unmarked. */
+    tu_assert_contains(html, "<span class=\"v-holds\" data-verdict=\"holds\">holds</span>");
     const gr_json *sw = gr_json_at(gr_json_get(doc, "sweeps"), 0);
     assert_int_equal(gr_json_size(gr_json_get(sw, "designs")), 2);
     assert_int_equal(gr_json_size(gr_json_get(gr_json_at(gr_json_get(sw, "designs"), 0), "points")),
@@ -578,6 +643,96 @@ test_a_g_recording_is_shown_in_m_s2_in_the_spectra_csv(void **state)
     tu_rmdir(dir);
 }
 
+/* Run `gearrig report session -o out [flag]` with stderr on a pseudo-terminal; what the
+ * terminal received, and the exit status in *status. */
+static char *
+report_on_a_terminal(const char *session, const char *out, const char *flag, int *status)
+{
+    int m = posix_openpt(O_RDWR | O_NOCTTY);
+    assert_true(m >= 0);
+    assert_int_equal(grantpt(m), 0);
+    assert_int_equal(unlockpt(m), 0);
+    const char *name = ptsname(m);
+    assert_non_null(name);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int sl = open(name, O_RDWR | O_NOCTTY);
+        int nul = open("/dev/null", O_RDWR);
+        if (sl < 0 || nul < 0 || dup2(sl, 2) < 0 || dup2(nul, 1) < 0 || dup2(nul, 0) < 0)
+            _exit(126);
+        close(m);
+        execl(tu_program(), tu_program(), "report", session, "-o", out, flag, (char *)NULL);
+        _exit(127);
+    }
+    size_t len = 0, cap = 1 << 16;
+    char *buf = malloc(cap);
+    assert_non_null(buf);
+    for (;;) { /* until the terminal's last writer closes it (EIO on Linux) */
+        ssize_t k = read(m, buf + len, cap - 1 - len);
+        if (k <= 0 && !(k < 0 && errno == EINTR))
+            break;
+        if (k > 0)
+            len += (size_t)k;
+        assert_true(len < cap - 1);
+    }
+    buf[len] = '\0';
+    close(m);
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    *status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    return buf;
+}
+
+static void
+test_progress_on_a_terminal_unless_quiet_and_svg_only_when_asked(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    const char *s = session(dir);
+    claims_file(dir, "holds");
+    char out[600];
+    snprintf(out, sizeof out, "%s/out", dir);
+    int status = -1;
+    char *tty = report_on_a_terminal(s, out, "--svg", &status);
+    if (status != 0)
+        fail_msg("report failed: %s", tty);
+    /* One line per setup and per design of the study, in order, then the total. */
+    const char *want[] = {"setup 1/2 (GMBP 1) simulated, analysed and compared",
+                          "setup 2/2 (OSG 1) simulated, analysed and compared",
+                          "study 1/1 (damping) swept for GMBP: 2 points",
+                          "study 1/1 (damping) swept for OSG: 2 points",
+                          "summary.json and index.html written; verdicts: 1",
+                          "gearrig report: done in "};
+    const char *at = tty;
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+        const char *p = strstr(at, want[i]);
+        if (!p)
+            fail_msg("not on the terminal, or out of order: '%s' in\n%s", want[i], tty);
+        at = p;
+    }
+    /* The page weight is index.html's size, in MB to 2 decimals. */
+    struct stat st;
+    assert_int_equal(stat(tu_path(dir, "out/index.html"), &st), 0);
+    char weight[64];
+    snprintf(weight, sizeof weight, "index.html %.2f MB", (double)st.st_size / 1e6);
+    tu_assert_contains(tty, weight);
+    free(tty);
+    char *b = tu_read(tu_path(dir, "out/bars.svg")); /* --svg: beside the PNG */
+    assert_non_null(b);
+    tu_assert_contains(b, "</svg>");
+    free(b);
+    b = tu_read(tu_path(dir, "out/spectrum-gmbp-1-3.svg"));
+    assert_non_null(b);
+    free(b);
+    tty = report_on_a_terminal(s, out, "--quiet", &status);
+    assert_int_equal(status, 0);
+    assert_string_equal(tty, "");
+    free(tty);
+    free((void *)(uintptr_t)s);
+    tu_rmdir(dir);
+}
+
 int
 main(void)
 {
@@ -595,6 +750,7 @@ main(void)
         cmocka_unit_test(test_a_missing_input_is_refused_before_computing_naming_the_session_line),
         cmocka_unit_test(
             test_the_report_folder_follows_the_umask_and_its_command_can_be_pasted_back),
+        cmocka_unit_test(test_progress_on_a_terminal_unless_quiet_and_svg_only_when_asked),
     };
     return cmocka_run_group_tests_name("report", tests, NULL, NULL);
 }

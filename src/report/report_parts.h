@@ -105,6 +105,10 @@ struct gr_session {
     gr_claims *claims_set;       /* loaded when claims[0] */
     gr_claim_result *cr;         /* the verdicts, once judged */
     size_t ncr;
+    /* Of the run under way (gr_report_cfg): */
+    bool svg;                    /* SVG figures beside the PNG */
+    FILE *progress;              /* a line per long step, NULL: none */
+    double t0_s;                 /* when the run began (monotonic clock) */
 };
 typedef struct gr_session session;
 
@@ -112,12 +116,13 @@ typedef struct gr_session session;
 /* <design>-<condition>, lower case: the name of a setup's outputs. */
 void report_setup_slug(const setup *s, char *out, size_t n);
 
-/* report_figures.c: each writes its PNG and SVG into dir. */
-int report_spectra(const char *dir, const setup *s, const char *slug);
-int report_time_figure(const char *dir, const setup *s, const char *slug, bool *made);
-int report_bars_figure(const char *dir, const session *ss);
-int report_sweep_figures(const char *dir, const sweeps *w, size_t i);
-int report_example_figure(const char *dir, const example *e, size_t index);
+/* report_figures.c: each writes its PNG into dir, and its SVG beside it when svg_too. */
+int report_spectra(const char *dir, const setup *s, const char *slug, bool svg_too);
+int report_time_figure(const char *dir, const setup *s, const char *slug, bool svg_too,
+                       bool *made);
+int report_bars_figure(const char *dir, const session *ss, bool svg_too);
+int report_sweep_figures(const char *dir, const sweeps *w, size_t i, bool svg_too);
+int report_example_figure(const char *dir, const example *e, size_t index, bool svg_too);
 
 /* report_json.c: summary.json's document (root, an object, filled in); tmp is the folder
  * being built, dest where it goes (the paths recorded name dest). */
@@ -126,6 +131,28 @@ void report_summary(gr_json *root, const session *ss, const char *command, const
 /* Judge the claims on root and add them to it. */
 void report_claims(gr_json *root, session *ss);
 int report_write_summary(const char *dir, const gr_json *root);
+
+/* report_summary.c: the summary the report opens with, on the reference channel. */
+#define REPORT_REF_LOCATION "output-bearing-cover"
+#define REPORT_REF_DIRECTION "y"
+typedef struct {
+    double band_rms_m_s2;
+    double amp_peak_m_s2[GR_HARM_MAX_ORDERS];
+    int orders;
+} report_levels;
+typedef struct {
+    const char *condition;
+    const setup *gmbp, *osg; /* NULL when the session has no such setup */
+} report_pair;
+/* The GMBP's design name (osg 0) or the OSG's (osg 1). */
+const char *report_design_name(const session *ss, int osg);
+/* The reference channel's levels in m/s^2, of the simulation (src 0) or the test (1);
+ * false when the setup's recordings lack that channel. */
+bool report_reference(const setup *s, int src, report_levels *out);
+/* The conditions in order of first appearance, each with its GMBP and OSG setups. */
+size_t report_conditions(const session *ss, report_pair *out, size_t max);
+/* summary.json's `summary` object (o) from those. */
+void report_summary_json(gr_json *o, const session *ss);
 
 /* report_html.c: index.html in dir. */
 int report_write_html(const char *dir, const session *ss, const char *command);
