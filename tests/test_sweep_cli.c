@@ -97,6 +97,39 @@ test_ranges_given_downward_or_outside_the_domain_are_usage_errors(void **state)
     assert_usage(sweep4("configs/gmbp.ini", "--points", "-", "--json", NULL), "stdout");
 }
 
+/* A base Omega from the config's [operating] speed_rpm outside the (0, 100) that --omega
+ * takes is refused before the sweep, naming the config (#18, item 12: 999999 rpm gives
+ * Omega about 104 on the GMBP); --omega sets the base point instead, and then it runs. */
+static void
+test_a_config_speed_outside_the_omega_range_is_refused_naming_it(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    char *text = tu_read("configs/gmbp.ini"), *cfg = strdup(tu_path(dir, "fast.ini"));
+    assert_non_null(text);
+    FILE *f = fopen(cfg, "w");
+    assert_non_null(f);
+    for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n"))
+        fprintf(f, "%s\n", strncmp(line, "speed_rpm", 9) == 0 ? "speed_rpm = 999999" : line);
+    assert_int_equal(fclose(f), 0);
+    const char *a[] = {"sweep", cfg, "--param", "damping", "--from", "0.05", "--to", "0.1",
+                       "--steps", "2", NULL};
+    tu_result r = run_args(a);
+    if (r.status != 1)
+        fail_msg("exit %d, expected 1; stderr: %s", r.status, r.err);
+    tu_assert_contains(r.err, "[operating] speed_rpm gives Omega = ");
+    tu_assert_contains(r.err, "outside the (0, 100)");
+    tu_assert_contains(r.err, cfg);
+    tu_run_free(&r);
+    r = sweep4(cfg, NULL, NULL, NULL, NULL);
+    if (r.status != 0)
+        fail_msg("with --omega: exit %d; stderr: %s", r.status, r.err);
+    tu_run_free(&r);
+    free(text);
+    free(cfg);
+    tu_rmdir(dir);
+}
+
 /* An output in a missing folder fails at once, naming it, not after the sweep. The sweep
  * asked for (2 x 3000 periods at about 1200 steps each) would take tens of seconds. */
 static void
@@ -316,6 +349,7 @@ main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_counts_out_of_range_or_not_whole_are_usage_errors_quoting_the_value),
         cmocka_unit_test(test_ranges_given_downward_or_outside_the_domain_are_usage_errors),
+        cmocka_unit_test(test_a_config_speed_outside_the_omega_range_is_refused_naming_it),
         cmocka_unit_test(test_an_output_in_a_missing_folder_fails_before_the_sweep),
         cmocka_unit_test(test_a_journal_resumes_only_the_same_config_and_load),
         cmocka_unit_test(test_a_failed_point_shows_dashes_for_its_dte_range),

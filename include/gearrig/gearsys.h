@@ -93,6 +93,11 @@ typedef struct {
  * gr_gearsys_model_close, also after a failure. */
 int gr_gearsys_model_open(const char *config, gr_gearsys_param which, double omega,
                           bool hold_power, gr_gearsys_model *out);
+/* GR_OK when the base Omega the config's [operating] speed_rpm gives lies in the (0, 100)
+ * that an Omega set by hand must (gr_gearsys_set); GR_EINVAL naming config otherwise. For
+ * a model whose base speed is neither set by hand nor swept: near 0 or far above the
+ * natural frequency it asks for hours of integration (#18, item 12). */
+int gr_gearsys_model_check_omega(const gr_gearsys_model *m, const char *config);
 void gr_gearsys_model_close(gr_gearsys_model *m);
 
 #endif

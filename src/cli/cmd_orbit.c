@@ -285,6 +285,10 @@ open_model(const options *o, const char *config, gr_gearsys_param which, gr_gear
 {
     if (gr_gearsys_model_open(config, which, NAN, !o->hold_torque, m) != GR_OK)
         return cli_fail();
+    if (isnan(o->omega) && which != GR_GEARSYS_SPEED && gr_gearsys_model_check_omega(m, config)) {
+        gr_gearsys_model_close(m);
+        return cli_fail();
+    }
     if (!isnan(o->omega) && gr_gearsys_set(&m->g, GR_GEARSYS_SPEED, o->omega) != GR_OK) {
         gr_gearsys_model_close(m);
         return cli_usage_error("orbit", "--omega: %s", gr_errmsg());

@@ -319,6 +319,10 @@ sweep_main(int argc, char **argv)
     gr_gearsys_model m;
     if (gr_gearsys_model_open(config, which, NAN, !hold_torque, &m) != GR_OK)
         return cli_fail();
+    if (isnan(omega) && which != GR_GEARSYS_SPEED && gr_gearsys_model_check_omega(&m, config)) {
+        gr_gearsys_model_close(&m);
+        return cli_fail();
+    }
     gr_gearsys *g = &m.g;
     if (!isnan(omega) && gr_gearsys_set(g, GR_GEARSYS_SPEED, omega) != GR_OK) {
         gr_gearsys_model_close(&m);

@@ -60,6 +60,11 @@ run_sweep(const sweeps *w, sweep_def *d, size_t di, char *name, size_t name_n)
     int rc = gr_gearsys_model_open(w->gear[di], (gr_gearsys_param)d->param, d->omega, true, &m);
     if (rc != GR_OK)
         return rc;
+    if (isnan(d->omega) && d->param != GR_GEARSYS_SPEED
+        && (rc = gr_gearsys_model_check_omega(&m, w->gear[di])) != GR_OK) {
+        gr_gearsys_model_close(&m);
+        return rc;
+    }
     snprintf(name, name_n, "%s", m.gs.name);
     /* A sweep that states its own static transmission error (an assumption varied by a
      * claim, claims.h) replaces the gear config's in the model's copy of the parameters. */

@@ -41,6 +41,17 @@ gr_gearsys_model_open(const char *config, gr_gearsys_param which, double omega,
     return GR_OK;
 }
 
+int
+gr_gearsys_model_check_omega(const gr_gearsys_model *m, const char *config)
+{
+    /* Checked, not set again, so that the config's point keeps its bits. */
+    double base = gr_gearsys_get(&m->g, GR_GEARSYS_SPEED);
+    if (base > 0.0 && base < 100.0)
+        return GR_OK;
+    return gr_error(GR_EINVAL, "%s: [operating] speed_rpm gives Omega = %g, outside the (0, 100) "
+                    "a sweep takes (set --omega, or another speed): '%s'", config, base, config);
+}
+
 void
 gr_gearsys_model_close(gr_gearsys_model *m)
 {
