@@ -19,6 +19,7 @@
  */
 #include "testutil.h"
 #include "sigutil.h"
+#include "rectest.h"
 
 #include "gearrig/analysis.h"
 #include "gearrig/error.h"
@@ -32,72 +33,17 @@ static void
 write_sidecar(const char *path, const char *file, const char *extra, int nch)
 {
     char buf[8192];
-    int n = snprintf(buf, sizeof buf,
-                     "[recording]\nfile = %s\nprovenance = measured\nsource = tests/test_formats.c\n"
-                     "pinion_teeth = 32\nspeed_rpm = 703\n%s\n", file, extra);
+    int n =
+        snprintf(buf, sizeof buf,
+                 "[recording]\nfile = %s\nprovenance = measured\nsource = tests/test_formats.c\n"
+                 "pinion_teeth = 32\nspeed_rpm = 703\n%s\n",
+                 file, extra);
     for (int c = 1; c <= nch; c++)
-        n += snprintf(buf + n, sizeof buf - (size_t)n, "[channel.%d]\nname = c%d\nlocation = base\n"
-                      "direction = y\nunit = m/s^2\nscale = 1\n", c, c);
+        n += snprintf(buf + n, sizeof buf - (size_t)n,
+                      "[channel.%d]\nname = c%d\nlocation = base\n"
+                      "direction = y\nunit = m/s^2\nscale = 1\n",
+                      c, c);
     tu_write(path, buf);
-}
-
-static const char *
-fixture(const char *name)
-{
-    static char buf[4][PATH_MAX];
-    static int k;
-    char cwd[PATH_MAX - 300];
-    assert_non_null(getcwd(cwd, sizeof cwd));
-    char *b = buf[k++ % 4];
-    snprintf(b, PATH_MAX, "%s/tests/data/%s", cwd, name);
-    return b;
-}
-
-static double *
-read_all(const char *ini, gr_recording *rec)
-{
-    if (gr_recording_open(ini, rec) != GR_OK)
-        fail_msg("%s", gr_errmsg());
-    gr_rec_reader *r = gr_rec_reader_open(rec);
-    if (!r)
-        fail_msg("%s", gr_errmsg());
-    double *x = malloc(((size_t)rec->frames + 1) * rec->nch * sizeof *x);
-    assert_non_null(x);
-    size_t got = 0, total = 0;
-    do {
-        size_t want = (size_t)rec->frames - total + 1;
-        if (want > 777)
-            want = 777; /* uneven blocks across chunks and segments */
-        if (gr_rec_reader_read(r, x + total * rec->nch, want, &got) != GR_OK)
-            fail_msg("%s", gr_errmsg());
-        total += got;
-    } while (got > 0);
-    assert_int_equal(total, rec->frames);
-    gr_rec_reader_close(r);
-    return x;
-}
-
-static void
-refused(const char *ini, const char *needle1, const char *needle2)
-{
-    gr_recording rec;
-    gr_error_clear();
-    int rc = gr_recording_open(ini, &rec);
-    if (rc == GR_OK) {
-        gr_rec_reader *r = gr_rec_reader_open(&rec);
-        double buf[8192];
-        size_t got = 1;
-        while (r && rc == GR_OK && got > 0)
-            rc = gr_rec_reader_read(r, buf, 8192 / rec.nch, &got);
-        gr_rec_reader_close(r);
-        if (!r)
-            rc = GR_EIO;
-    }
-    if (rc == GR_OK)
-        fail_msg("accepted %s", ini);
-    tu_assert_contains(gr_errmsg(), needle1);
-    if (needle2)
-        tu_assert_contains(gr_errmsg(), needle2);
 }
 
 /* ---- the npTDMS files ---- */
@@ -109,16 +55,16 @@ test_tdms_files_of_labview_and_daqmx_read_their_established_values(void **state)
     char *dir = tu_tempdir();
     gr_recording rec;
     /* One period of sin(2 pi k / 128), f64, wf_increment 1 ms. */
-    write_sidecar(tu_path(dir, "a.ini"), fixture("tdms/raw_timestamps.tdms"), "", 1);
-    double *x = read_all(tu_path(dir, "a.ini"), &rec);
+    write_sidecar(tu_path(dir, "a.ini"), tr_fixture("", "tdms/raw_timestamps.tdms"), "", 1);
+    double *x = tr_read_all(tu_path(dir, "a.ini"), &rec, 777);
     assert_true(rec.fs_hz == 1000.0);
     assert_int_equal(rec.frames, 128);
     for (int k = 0; k < 128; k++)
         assert_true(fabs(x[k] - sin(6.283185307179586 * k / 128.0)) < 1e-15);
     free(x);
     /* Big-endian, two f64 channels over two segments (1 + 6 chunks of 500). */
-    write_sidecar(tu_path(dir, "b.ini"), fixture("tdms/big_endian.tdms"), "", 2);
-    x = read_all(tu_path(dir, "b.ini"), &rec);
+    write_sidecar(tu_path(dir, "b.ini"), tr_fixture("", "tdms/big_endian.tdms"), "", 2);
+    x = tr_read_all(tu_path(dir, "b.ini"), &rec, 777);
     assert_true(rec.fs_hz == 1000.0);
     assert_int_equal(rec.frames, 3500);
     static const double phase[5] = {0.0, 0.0634175857813252, 0.1265798623799041,
@@ -137,8 +83,8 @@ test_tdms_files_of_labview_and_daqmx_read_their_established_values(void **state)
         assert_true(fabs(x[2 * i + 1] - phase[i]) < 1e-15);
     free(x);
     /* DAQmx raw data: 7 i16 channels in 14-byte rows, NI_Scale[1] linear. */
-    write_sidecar(tu_path(dir, "c.ini"), fixture("tdms/raw1.tdms"), "", 7);
-    x = read_all(tu_path(dir, "c.ini"), &rec);
+    write_sidecar(tu_path(dir, "c.ini"), tr_fixture("", "tdms/raw1.tdms"), "", 7);
+    x = tr_read_all(tu_path(dir, "c.ini"), &rec, 777);
     assert_true(rec.fs_hz == 50000.0);
     assert_int_equal(rec.frames, 2000);
     assert_int_equal(rec.file_channels, 7);
@@ -150,8 +96,8 @@ test_tdms_files_of_labview_and_daqmx_read_their_established_values(void **state)
         assert_true(fabs(x[7 * i + 1] - raw2[i] * 0.0003051850947599719) < 1e-15);
     free(x);
     /* Incremental metadata over 9 segments, three groups: one must be named. */
-    write_sidecar(tu_path(dir, "d.ini"), fixture("tdms/Digital_Input.tdms"), "", 1);
-    refused(tu_path(dir, "d.ini"), "more than one group", "group = ");
+    write_sidecar(tu_path(dir, "d.ini"), tr_fixture("", "tdms/Digital_Input.tdms"), "", 1);
+    tr_refused(tu_path(dir, "d.ini"), "more than one group", "group = ");
     const char *groups[2] = {"07/09/2012 06:58:23 PM - Digital Input - All Data",
                              "07/09/2012 06:58:23 PM - Digital Input - Decimated Data_Level1"};
     const long long len[2] = {20000, 400};
@@ -159,16 +105,17 @@ test_tdms_files_of_labview_and_daqmx_read_their_established_values(void **state)
     for (int g = 0; g < 2; g++) {
         char extra[256];
         snprintf(extra, sizeof extra, "group = %s", groups[g]);
-        write_sidecar(tu_path(dir, "d.ini"), fixture("tdms/Digital_Input.tdms"), extra, 1);
-        x = read_all(tu_path(dir, "d.ini"), &rec);
+        write_sidecar(tu_path(dir, "d.ini"), tr_fixture("", "tdms/Digital_Input.tdms"), extra, 1);
+        x = tr_read_all(tu_path(dir, "d.ini"), &rec, 777);
         assert_int_equal(rec.frames, len[g]);
         assert_true(rec.fs_hz == fs[g]);
         for (long long i = 0; i < len[g]; i++)
             assert_true(x[i] == (double)(i % 2));
         free(x);
     }
-    write_sidecar(tu_path(dir, "d.ini"), fixture("tdms/Digital_Input.tdms"), "group = Nope", 1);
-    refused(tu_path(dir, "d.ini"), "no group of that name", "'Nope'");
+    write_sidecar(tu_path(dir, "d.ini"), tr_fixture("", "tdms/Digital_Input.tdms"), "group = Nope",
+                  1);
+    tr_refused(tu_path(dir, "d.ini"), "no group of that name", "'Nope'");
     tu_rmdir(dir);
 }
 
@@ -328,8 +275,8 @@ static ka_lines
 ka_wav(const char *dir, const double *x)
 {
     gr_channel_desc ch = {1, "a1", "base", "y", GR_UNIT_M_S2, 1.0};
-    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", KA_FS, NULL, NULL,
-                           32, 703, 1, &ch};
+    gr_rec_write_cfg wc = {
+        GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", KA_FS, NULL, NULL, 32, 703, 1, &ch};
     gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "wav.ini"), "ka.wav", &wc);
     assert_non_null(w);
     assert_int_equal(gr_rec_writer_write(w, x, KA_N), GR_OK);
@@ -416,7 +363,7 @@ test_known_tones_read_the_same_through_tdms_as_through_wav(void **state)
     write_ka_tdms(tu_path(dir, "ka.tdms"), x);
     write_sidecar(tu_path(dir, "t.ini"), "ka.tdms", "", 2);
     gr_recording rec;
-    double *y = read_all(tu_path(dir, "t.ini"), &rec);
+    double *y = tr_read_all(tu_path(dir, "t.ini"), &rec, 777);
     assert_int_equal(rec.frames, KA_N);
     assert_true(rec.fs_hz == KA_FS);
     for (size_t i = 0; i < KA_N; i++)
@@ -446,7 +393,7 @@ test_bad_tdms_is_refused_naming_the_file_and_offset(void **state)
     write_bytes(tu_path(dir, "ok.tdms"), &out);
     write_sidecar(tu_path(dir, "ok.ini"), "ok.tdms", "", 1);
     gr_recording rec;
-    double *y = read_all(tu_path(dir, "ok.ini"), &rec);
+    double *y = tr_read_all(tu_path(dir, "ok.ini"), &rec, 777);
     for (int i = 0; i < 64; i++) /* the linear scale: stored unscaled, slope 0.5 */
         assert_true(y[i] == 0.5 * (double)(float)x[i]);
     free(y);
@@ -458,7 +405,7 @@ test_bad_tdms_is_refused_naming_the_file_and_offset(void **state)
         cut.n = n;
         write_bytes(tu_path(dir, "cut.tdms"), &cut);
         gr_error_clear();
-        refused(tu_path(dir, "cut.ini"), "cut.tdms", n == 0 ? "no channel" : "byte");
+        tr_refused(tu_path(dir, "cut.ini"), "cut.tdms", n == 0 ? "no channel" : "byte");
     }
     /* A value count far beyond the file. */
     bytes lie = {0};
@@ -467,23 +414,23 @@ test_bad_tdms_is_refused_naming_the_file_and_offset(void **state)
     uint64_t huge = 1ull << 60;
     memcpy(lie.b + count_at, &huge, 8);
     write_bytes(tu_path(dir, "cut.tdms"), &lie);
-    refused(tu_path(dir, "cut.ini"), "byte 0", "less than one chunk");
+    tr_refused(tu_path(dir, "cut.ini"), "byte 0", "less than one chunk");
     /* The next-segment offset past the end. */
     memcpy(lie.b, out.b, out.n);
     uint64_t far = 1ull << 40;
     memcpy(lie.b + 12, &far, 8);
     write_bytes(tu_path(dir, "cut.tdms"), &lie);
-    refused(tu_path(dir, "cut.ini"), "segment at byte 0 says it runs 1099511627776 bytes", NULL);
+    tr_refused(tu_path(dir, "cut.ini"), "segment at byte 0 says it runs 1099511627776 bytes", NULL);
     /* Not TDMS at all, and an unknown data type. */
     memcpy(lie.b, out.b, out.n);
     memcpy(lie.b, "TDSh", 4);
     write_bytes(tu_path(dir, "cut.tdms"), &lie);
-    refused(tu_path(dir, "cut.ini"), "no TDMS segment at byte 0", NULL);
+    tr_refused(tu_path(dir, "cut.ini"), "no TDMS segment at byte 0", NULL);
     memcpy(lie.b, out.b, out.n);
     uint32_t bad = 0x77;
     memcpy(lie.b + count_at - 8, &bad, 4);
     write_bytes(tu_path(dir, "cut.tdms"), &lie);
-    refused(tu_path(dir, "cut.ini"), "unknown data type", "0x77");
+    tr_refused(tu_path(dir, "cut.ini"), "unknown data type", "0x77");
     /* Two segments, the second's lead-in cut: the byte where it starts. */
     bytes two = {0};
     put(&two, out.b, out.n);
@@ -491,7 +438,7 @@ test_bad_tdms_is_refused_naming_the_file_and_offset(void **state)
     write_bytes(tu_path(dir, "cut.tdms"), &two);
     char where[64];
     snprintf(where, sizeof where, "at byte %zu", out.n);
-    refused(tu_path(dir, "cut.ini"), where, "lead-in");
+    tr_refused(tu_path(dir, "cut.ini"), where, "lead-in");
     free(two.b);
     free(lie.b);
     free(out.b);
@@ -509,9 +456,9 @@ test_uff_files_of_catman_and_pyuff_read_their_established_values(void **state)
     char *dir = tu_tempdir();
     gr_recording rec;
     /* catman's ASCII 58 states m/s²: read as m/s^2 (the sidecar's unit agrees). */
-    write_sidecar(tu_path(dir, "a.ini"), fixture("uff/time-history-not-all-columns-filled.uff"),
-                  "", 1);
-    double *x = read_all(tu_path(dir, "a.ini"), &rec);
+    write_sidecar(tu_path(dir, "a.ini"),
+                  tr_fixture("", "uff/time-history-not-all-columns-filled.uff"), "", 1);
+    double *x = tr_read_all(tu_path(dir, "a.ini"), &rec, 777);
     assert_true(rec.fs_hz == 20000.0);
     assert_int_equal(rec.frames, 13);
     static const double first[6] = {-3.81956, -3.56616, -2.98987, -2.62207, -3.22879, -3.63712};
@@ -521,11 +468,13 @@ test_uff_files_of_catman_and_pyuff_read_their_established_values(void **state)
     free(x);
     /* 58b little-endian doubles: sin(2 pi 5 t) rounded to float, unit g. */
     char text[2048];
-    snprintf(text, sizeof text, "[recording]\nfile = %s\nprovenance = measured\nsource = t\n"
+    snprintf(text, sizeof text,
+             "[recording]\nfile = %s\nprovenance = measured\nsource = t\n"
              "pinion_teeth = 32\nspeed_rpm = 703\n[channel.1]\nname = s\nlocation = base\n"
-             "direction = y\nunit = g\nscale = 1\n", fixture("uff/binary8byte.uff"));
+             "direction = y\nunit = g\nscale = 1\n",
+             tr_fixture("", "uff/binary8byte.uff"));
     tu_write(tu_path(dir, "b.ini"), text);
-    x = read_all(tu_path(dir, "b.ini"), &rec);
+    x = tr_read_all(tu_path(dir, "b.ini"), &rec, 777);
     assert_true(rec.fs_hz == 100.0);
     assert_int_equal(rec.frames, 250);
     for (int i = 0; i < 250; i++)
@@ -534,11 +483,11 @@ test_uff_files_of_catman_and_pyuff_read_their_established_values(void **state)
     assert_true(x[1] == 0.30901697278022766 && x[5] == 1.0);
     free(x);
     /* The unit the file states is checked: the g file read as m/s^2 with scale 1. */
-    write_sidecar(tu_path(dir, "c.ini"), fixture("uff/binary8byte.uff"), "", 1);
-    refused(tu_path(dir, "c.ini"), "says unit = m/s^2 with scale 1", "states 'g'");
+    write_sidecar(tu_path(dir, "c.ini"), tr_fixture("", "uff/binary8byte.uff"), "", 1);
+    tr_refused(tu_path(dir, "c.ini"), "says unit = m/s^2 with scale 1", "states 'g'");
     /* An FRF is no time response. */
-    write_sidecar(tu_path(dir, "d.ini"), fixture("uff/non_ascii_header.uff"), "", 1);
-    refused(tu_path(dir, "d.ini"), "no time response", "function type 4");
+    write_sidecar(tu_path(dir, "d.ini"), tr_fixture("", "uff/non_ascii_header.uff"), "", 1);
+    tr_refused(tu_path(dir, "d.ini"), "no time response", "function type 4");
     tu_rmdir(dir);
 }
 
@@ -558,8 +507,8 @@ put_uff58(bytes *o, const double *x, size_t n, double dx, int otype, int binary_
         put(o, "    58\n", 7);
     snprintf(line, sizeof line, "%-80s\nNONE\nNONE\nNONE\nNONE\n", name);
     put(o, line, strlen(line));
-    snprintf(line, sizeof line, "%5d%10d%5d%10d %-10s%10d%4d %-10s%10d%4d\n", 1, 0, 0, 0, "acc",
-             1, 3, "NONE", 0, 0);
+    snprintf(line, sizeof line, "%5d%10d%5d%10d %-10s%10d%4d %-10s%10d%4d\n", 1, 0, 0, 0, "acc", 1,
+             3, "NONE", 0, 0);
     put(o, line, strlen(line));
     snprintf(line, sizeof line, "%10d%10zu%10d%13.5E%13.5E%13.5E\n", otype, n, 1, 0.0, dx, 0.0);
     put(o, line, strlen(line));
@@ -620,7 +569,7 @@ test_known_tones_read_the_same_through_uff58_as_through_wav(void **state)
     write_bytes(tu_path(dir, "ka.uff"), &b);
     write_sidecar(tu_path(dir, "u.ini"), "ka.uff", "", 2);
     gr_recording rec;
-    double *y = read_all(tu_path(dir, "u.ini"), &rec);
+    double *y = tr_read_all(tu_path(dir, "u.ini"), &rec, 777);
     assert_true(rec.fs_hz == KA_FS); /* 1/4096 printed as 2.44141E-04: 4095.9984 Hz snapped */
     for (size_t i = 0; i < KA_N; i++)
         assert_true(y[2 * i] == x[i] && y[2 * i + 1] == -x[i]);
@@ -666,7 +615,7 @@ test_bad_uff_is_refused_naming_the_file_and_line_or_byte(void **state)
     assert_non_null(p);
     p[9] = '1';
     tu_write(tu_path(dir, "u.uff"), txt);
-    refused(tu_path(dir, "u.ini"), "u.uff:", "holds 20 values where record 7 says 21 points");
+    tr_refused(tu_path(dir, "u.ini"), "u.uff:", "holds 20 values where record 7 says 21 points");
     /* A cell that is no number, with its line. */
     memcpy(txt, b.b, b.n);
     p = txt;
@@ -674,12 +623,12 @@ test_bad_uff_is_refused_naming_the_file_and_line_or_byte(void **state)
         p = strchr(p, '\n') + 1;
     p[5] = 'x';
     tu_write(tu_path(dir, "u.uff"), txt);
-    refused(tu_path(dir, "u.ini"), "u.uff:14: column 1 is not a number", NULL);
+    tr_refused(tu_path(dir, "u.ini"), "u.uff:14: column 1 is not a number", NULL);
     /* Cut before the closing -1. */
     memcpy(txt, b.b, b.n);
     txt[b.n - 20] = '\0';
     tu_write(tu_path(dir, "u.uff"), txt);
-    refused(tu_path(dir, "u.ini"), "no closing '-1'", NULL);
+    tr_refused(tu_path(dir, "u.ini"), "no closing '-1'", NULL);
     free(txt);
     /* 58b: a byte count that is not the points', a file cut inside the data, an absurd count. */
     b.n = 0;
@@ -690,25 +639,25 @@ test_bad_uff_is_refused_naming_the_file_and_line_or_byte(void **state)
     assert_non_null(q);
     memcpy(q, "         168", 12);
     write_bytes(tu_path(dir, "u.uff"), &c);
-    refused(tu_path(dir, "u.ini"), "u.uff:2: 58b header says 168 bytes", "take 160");
+    tr_refused(tu_path(dir, "u.ini"), "u.uff:2: 58b header says 168 bytes", "take 160");
     c.n = b.n - 60;
     memcpy(c.b, b.b, c.n);
     write_bytes(tu_path(dir, "u.uff"), &c);
-    refused(tu_path(dir, "u.ini"), "but the file ends at", "truncated");
+    tr_refused(tu_path(dir, "u.ini"), "but the file ends at", "truncated");
     memcpy(c.b, b.b, b.n);
     c.n = b.n;
     q = find_bytes(c.b, c.n, "        20         1", 20);
     assert_non_null(q);
     memcpy(q, "9999999999", 10);
     write_bytes(tu_path(dir, "u.uff"), &c);
-    refused(tu_path(dir, "u.ini"), "u.uff:2: 58b header says 160 bytes", "9999999999 points");
+    tr_refused(tu_path(dir, "u.ini"), "u.uff:2: 58b header says 160 bytes", "9999999999 points");
     /* A blank line where the dataset number goes (a fuzzer's finding: read before the
      * number's first byte). */
     tu_write(tu_path(dir, "u.uff"), "    -1\n\n    -1\n");
-    refused(tu_path(dir, "u.ini"), "u.uff: no dataset 58", NULL);
+    tr_refused(tu_path(dir, "u.ini"), "u.uff: no dataset 58", NULL);
     /* Not a universal file. */
     tu_write(tu_path(dir, "u.uff"), "hello\n");
-    refused(tu_path(dir, "u.ini"), "u.uff:1: a universal file's datasets start", NULL);
+    tr_refused(tu_path(dir, "u.ini"), "u.uff:1: a universal file's datasets start", NULL);
     free(b.b);
     free(c.b);
     tu_rmdir(dir);
@@ -725,8 +674,8 @@ test_mat_files_of_scipy_and_matio_read_their_established_values(void **state)
     /* v5 and v7 (compressed): testdouble = 0:pi/4:2*pi, a row vector: one channel. */
     const char *td[2] = {"mat/testdouble_6.5.1_GLNX86.mat", "mat/testdouble_7.4_GLNX86.mat"};
     for (int k = 0; k < 2; k++) {
-        write_sidecar(tu_path(dir, "a.ini"), fixture(td[k]), "fs_hz = 100", 1);
-        double *x = read_all(tu_path(dir, "a.ini"), &rec);
+        write_sidecar(tu_path(dir, "a.ini"), tr_fixture("", td[k]), "fs_hz = 100", 1);
+        double *x = tr_read_all(tu_path(dir, "a.ini"), &rec, 777);
         assert_int_equal(rec.frames, 9);
         assert_int_equal(rec.file_channels, 1);
         for (int i = 0; i < 9; i++)
@@ -734,9 +683,9 @@ test_mat_files_of_scipy_and_matio_read_their_established_values(void **state)
         free(x);
     }
     /* v7, stored as uint8 and widened: 3 samples of 5 channels (columns). */
-    write_sidecar(tu_path(dir, "b.ini"), fixture("mat/testmatrix_7.4_GLNX86.mat"), "fs_hz = 100",
-                  5);
-    double *x = read_all(tu_path(dir, "b.ini"), &rec);
+    write_sidecar(tu_path(dir, "b.ini"), tr_fixture("", "mat/testmatrix_7.4_GLNX86.mat"),
+                  "fs_hz = 100", 5);
+    double *x = tr_read_all(tu_path(dir, "b.ini"), &rec, 777);
     static const double m[3][5] = {{1, 2, 3, 4, 5}, {2, 0, 0, 0, 0}, {3, 0, 0, 0, 0}};
     assert_int_equal(rec.frames, 3);
     for (int r = 0; r < 3; r++)
@@ -744,14 +693,15 @@ test_mat_files_of_scipy_and_matio_read_their_established_values(void **state)
             assert_true(x[r * 5 + c] == m[r][c]);
     free(x);
     /* v7.3 (HDF5): 5 x 10 of 1..50 column-major, as double, single and int16. */
-    write_sidecar(tu_path(dir, "c.ini"), fixture("mat/test_file_hdf5.mat"), "fs_hz = 100", 10);
-    refused(tu_path(dir, "c.ini"), "more than one variable", "variable = ");
+    write_sidecar(tu_path(dir, "c.ini"), tr_fixture("", "mat/test_file_hdf5.mat"), "fs_hz = 100",
+                  10);
+    tr_refused(tu_path(dir, "c.ini"), "more than one variable", "variable = ");
     const char *vars[3] = {"d", "s", "i16"};
     for (int k = 0; k < 3; k++) {
         char extra[64];
         snprintf(extra, sizeof extra, "fs_hz = 100\nvariable = %s", vars[k]);
-        write_sidecar(tu_path(dir, "c.ini"), fixture("mat/test_file_hdf5.mat"), extra, 10);
-        x = read_all(tu_path(dir, "c.ini"), &rec);
+        write_sidecar(tu_path(dir, "c.ini"), tr_fixture("", "mat/test_file_hdf5.mat"), extra, 10);
+        x = tr_read_all(tu_path(dir, "c.ini"), &rec, 777);
         assert_int_equal(rec.frames, 5);
         assert_int_equal(rec.file_channels, 10);
         tu_assert_contains(rec.format, "v7.3");
@@ -760,41 +710,41 @@ test_mat_files_of_scipy_and_matio_read_their_established_values(void **state)
                 assert_true(x[r * 10 + c] == r + 5 * c + 1);
         free(x);
     }
-    write_sidecar(tu_path(dir, "c.ini"), fixture("mat/test_file_hdf5.mat"),
+    write_sidecar(tu_path(dir, "c.ini"), tr_fixture("", "mat/test_file_hdf5.mat"),
                   "fs_hz = 100\nvariable = nope", 1);
-    refused(tu_path(dir, "c.ini"), "no variable of that name", "'nope'");
-    write_sidecar(tu_path(dir, "c.ini"), fixture("mat/test_file_hdf5.mat"),
+    tr_refused(tu_path(dir, "c.ini"), "no variable of that name", "'nope'");
+    write_sidecar(tu_path(dir, "c.ini"), tr_fixture("", "mat/test_file_hdf5.mat"),
                   "fs_hz = 100\nvariable = cell", 1);
-    refused(tu_path(dir, "c.ini"), "is not a real numeric matrix", "'cell'");
+    tr_refused(tu_path(dir, "c.ini"), "is not a real numeric matrix", "'cell'");
     /* A variable's name claiming 1.3 GB in a 272-byte file (a fuzzer's finding: libmatio
      * allocated it): refused by its length before libmatio reads it. */
-    char *bytes272 = tu_read(fixture(td[0]));
+    char *bytes272 = tu_read(tr_fixture("", td[0]));
     assert_non_null(bytes272);
     bytes nm = {0};
     put(&nm, bytes272, 272);
     nm.b[0xaf] = 0x4d; /* the name's tag at byte 168: length 0x4d00000a */
     write_bytes(tu_path(dir, "n.mat"), &nm);
     write_sidecar(tu_path(dir, "n.ini"), "n.mat", "fs_hz = 100", 1);
-    refused(tu_path(dir, "n.ini"), "n.mat: element at byte 168 says 1291845642 bytes", NULL);
+    tr_refused(tu_path(dir, "n.ini"), "n.mat: element at byte 168 says 1291845642 bytes", NULL);
     /* Dimensions of a reserved type, or negative (a fuzzer's finding: libmatio asked for
      * 2 GB from the 272 bytes): refused before libmatio reads them. The dims tag is at byte
      * 152, its second dimension at 164. */
     nm.b[0xaf] = bytes272[0xaf];
     nm.b[0x98] = 0x0a;
     write_bytes(tu_path(dir, "n.mat"), &nm);
-    refused(tu_path(dir, "n.ini"), "n.mat: matrix at byte 128 has no valid dimensions", NULL);
+    tr_refused(tu_path(dir, "n.ini"), "n.mat: matrix at byte 128 has no valid dimensions", NULL);
     nm.b[0x98] = bytes272[0x98];
     nm.b[0xa7] = (char)0x80;
     write_bytes(tu_path(dir, "n.mat"), &nm);
-    refused(tu_path(dir, "n.ini"), "n.mat: matrix at byte 128 has a negative dimension", NULL);
+    tr_refused(tu_path(dir, "n.ini"), "n.mat: matrix at byte 128 has a negative dimension", NULL);
     /* No header at all (MAT v4 or not MAT). */
     tu_write(tu_path(dir, "n.mat"), "not a MAT file\n");
-    refused(tu_path(dir, "n.ini"), "no MAT v5/v7/v7.3 header", NULL);
+    tr_refused(tu_path(dir, "n.ini"), "no MAT v5/v7/v7.3 header", NULL);
     free(nm.b);
     free(bytes272);
     /* No rate in a MAT file: the sidecar must give one. */
-    write_sidecar(tu_path(dir, "a.ini"), fixture(td[0]), "", 1);
-    refused(tu_path(dir, "a.ini"), "fs_hz", NULL);
+    write_sidecar(tu_path(dir, "a.ini"), tr_fixture("", td[0]), "", 1);
+    tr_refused(tu_path(dir, "a.ini"), "fs_hz", NULL);
     tu_rmdir(dir);
 }
 
@@ -819,13 +769,13 @@ mat_matrix(bytes *o, const char *name, uint32_t rows, uint32_t cols, const doubl
     uint32_t flags[2] = {sub ? 2u : 6u, 0};
     mat_element(&e, 6, flags, 8); /* miUINT32 array flags */
     int32_t dims[2] = {(int32_t)rows, (int32_t)cols};
-    mat_element(&e, 5, dims, 8); /* miINT32 dimensions */
+    mat_element(&e, 5, dims, 8);            /* miINT32 dimensions */
     mat_element(&e, 1, name, strlen(name)); /* miINT8 name */
     if (sub)
         put(&e, sub->b, sub->n);
     else
         mat_element(&e, 9, col_major, (size_t)rows * cols * 8); /* miDOUBLE */
-    put_u32(o, 14); /* miMATRIX */
+    put_u32(o, 14);                                             /* miMATRIX */
     put_u32(o, (uint32_t)e.n);
     put(o, e.b, e.n);
     free(e.b);
@@ -867,7 +817,7 @@ test_known_tones_read_the_same_through_mat_as_through_wav(void **state)
     write_bytes(tu_path(dir, "ka.mat"), &o);
     write_sidecar(tu_path(dir, "m.ini"), "ka.mat", "variable = Data\ntime_column = 1", 2);
     gr_recording rec;
-    double *y = read_all(tu_path(dir, "m.ini"), &rec);
+    double *y = tr_read_all(tu_path(dir, "m.ini"), &rec, 777);
     assert_true(rec.fs_hz == KA_FS);
     for (size_t i = 0; i < KA_N; i++)
         assert_true(y[2 * i] == x[i] && y[2 * i + 1] == -x[i]);
@@ -889,7 +839,7 @@ test_known_tones_read_the_same_through_mat_as_through_wav(void **state)
     mat_matrix(&o, "rec", 1, 1, NULL, &sub);
     write_bytes(tu_path(dir, "ks.mat"), &o);
     write_sidecar(tu_path(dir, "s.ini"), "ks.mat", "fs_hz = 4096", 2);
-    y = read_all(tu_path(dir, "s.ini"), &rec);
+    y = tr_read_all(tu_path(dir, "s.ini"), &rec, 777);
     for (size_t i = 0; i < KA_N; i++)
         assert_true(y[2 * i] == -x[i] && y[2 * i + 1] == x[i]);
     free(y);
@@ -903,7 +853,8 @@ test_known_tones_read_the_same_through_mat_as_through_wav(void **state)
     memcpy(lie.b + 160, huge, 8);
     write_bytes(tu_path(dir, "lie.mat"), &lie);
     write_sidecar(tu_path(dir, "l.ini"), "lie.mat", "fs_hz = 4096", 1);
-    refused(tu_path(dir, "l.ini"), "lie.mat: variable 'Data' claims 2000000000000 elements", NULL);
+    tr_refused(tu_path(dir, "l.ini"), "lie.mat: variable 'Data' claims 2000000000000 elements",
+               NULL);
     /* Cut anywhere: refused, never read short. */
     write_sidecar(tu_path(dir, "c.ini"), "cut.mat", "fs_hz = 4096\nvariable = Data", 1);
     bytes cut = {0};
@@ -915,7 +866,7 @@ test_known_tones_read_the_same_through_mat_as_through_wav(void **state)
         cut.n = 0;
         put(&cut, o.b, n);
         write_bytes(tu_path(dir, "cut.mat"), &cut);
-        refused(tu_path(dir, "c.ini"), "cut.mat", NULL);
+        tr_refused(tu_path(dir, "c.ini"), "cut.mat", NULL);
     }
     free(lie.b);
     free(cut.b);

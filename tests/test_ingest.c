@@ -12,6 +12,7 @@
  */
 #include "testutil.h"
 #include "sigutil.h"
+#include "rectest.h"
 
 #include "gearrig/analysis.h"
 #include "gearrig/error.h"
@@ -26,7 +27,8 @@ write_sidecar(const char *path, const char *file, const char *extra, const char 
     char buf[8192];
     snprintf(buf, sizeof buf,
              "[recording]\nfile = %s\nprovenance = synthetic\nsource = tests/test_ingest.c\n"
-             "pinion_teeth = 32\nspeed_rpm = 703\n%s\n%s", file, extra, channels);
+             "pinion_teeth = 32\nspeed_rpm = 703\n%s\n%s",
+             file, extra, channels);
     tu_write(path, buf);
 }
 
@@ -38,64 +40,6 @@ static const char two_ms2[] =
     "[channel.2]\nname = a2\nlocation = base\ndirection = x\nunit = m/s^2\nscale = 1\n";
 static const char one_ms2[] =
     "[channel.1]\nname = a1\nlocation = base\ndirection = y\nunit = m/s^2\nscale = 1\n";
-
-static double *
-read_all(const char *ini, gr_recording *rec)
-{
-    if (gr_recording_open(ini, rec) != GR_OK)
-        fail_msg("%s", gr_errmsg());
-    gr_rec_reader *r = gr_rec_reader_open(rec);
-    if (!r)
-        fail_msg("%s", gr_errmsg());
-    double *x = malloc(((size_t)rec->frames + 1) * rec->nch * sizeof *x);
-    assert_non_null(x);
-    size_t got = 0, total = 0;
-    do {
-        if (gr_rec_reader_read(r, x + total * rec->nch, (size_t)rec->frames - total + 1, &got)
-            != GR_OK)
-            fail_msg("%s", gr_errmsg());
-        total += got;
-    } while (got > 0);
-    assert_int_equal(total, rec->frames);
-    gr_rec_reader_close(r);
-    return x;
-}
-
-/* gr_recording_open (and reading) refuses, with each needle in the message. */
-static void
-refused(const char *ini, const char *needle1, const char *needle2)
-{
-    gr_recording rec;
-    gr_error_clear();
-    int rc = gr_recording_open(ini, &rec);
-    if (rc == GR_OK) {
-        gr_rec_reader *r = gr_rec_reader_open(&rec);
-        double buf[8192];
-        size_t got = 1;
-        while (r && rc == GR_OK && got > 0)
-            rc = gr_rec_reader_read(r, buf, 8192 / rec.nch, &got);
-        gr_rec_reader_close(r);
-        if (!r)
-            rc = GR_EIO;
-    }
-    if (rc == GR_OK)
-        fail_msg("accepted %s", ini);
-    tu_assert_contains(gr_errmsg(), needle1);
-    if (needle2)
-        tu_assert_contains(gr_errmsg(), needle2);
-}
-
-static const char *
-fixture(const char *name)
-{
-    static char buf[4][PATH_MAX];
-    static int k;
-    char cwd[PATH_MAX - 300];
-    assert_non_null(getcwd(cwd, sizeof cwd));
-    char *b = buf[k++ % 4];
-    snprintf(b, PATH_MAX, "%s/tests/data/text/%s", cwd, name);
-    return b;
-}
 
 static void
 check_fixture_rows(const double *x, size_t nch, size_t first, double scale)
@@ -128,9 +72,10 @@ test_each_dialect_fixture_reads_its_rows_and_rate(void **state)
         {"labview_no_x.lvm", two_g, "NI LVM, tab-separated"},
     };
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-        write_sidecar(tu_path(dir, "f.ini"), fixture(cases[c].file), "", cases[c].channels);
+        write_sidecar(tu_path(dir, "f.ini"), tr_fixture("text/", cases[c].file), "",
+                      cases[c].channels);
         gr_recording rec;
-        double *x = read_all(tu_path(dir, "f.ini"), &rec);
+        double *x = tr_read_all(tu_path(dir, "f.ini"), &rec, (size_t)-1);
         if (rec.fs_hz != 1000.0 || rec.file_channels != 2 || rec.frames != 12)
             fail_msg("%s: fs %.17g, %d channels, %lld frames", cases[c].file, rec.fs_hz,
                      rec.file_channels, rec.frames);
@@ -146,13 +91,13 @@ test_an_unnamed_time_ramp_is_refused_until_the_sidecar_names_it(void **state)
 {
     (void)state;
     char *dir = tu_tempdir();
-    const char *f = fixture("unnamed_time.csv");
+    const char *f = tr_fixture("text/", "unnamed_time.csv");
     write_sidecar(tu_path(dir, "u.ini"), f, "fs_hz = 1000", two_g);
-    refused(tu_path(dir, "u.ini"), "unnamed_time.csv: column 1 rises by a steady step",
-            "time_column = 1");
+    tr_refused(tu_path(dir, "u.ini"), "unnamed_time.csv: column 1 rises by a steady step",
+               "time_column = 1");
     write_sidecar(tu_path(dir, "u.ini"), f, "time_column = 1", two_g);
     gr_recording rec;
-    double *x = read_all(tu_path(dir, "u.ini"), &rec);
+    double *x = tr_read_all(tu_path(dir, "u.ini"), &rec, (size_t)-1);
     assert_true(rec.fs_hz == 1000.0);
     assert_int_equal(rec.file_channels, 2);
     check_fixture_rows(x, 2, 0, 1.0);
@@ -171,9 +116,10 @@ test_each_time_column_spelling_is_taken_for_time(void **state)
     (void)state;
     char *dir = tu_tempdir();
     static const char *const names[] = {
-        "t [s]", "t (s)", "t_s", "Zeit [s]", "X_Value", "Relative Time", "sec", "Temps (s)",
-        "Tiempo [s]", "Time [s]", "TIME", "Timestamp", "time_s", "Time (s)", "zeit_s",
-        "Temps", "tiempo", "Elapsed Time", "t", "Time_ms", "t [ms]", "Zeit [us]"};
+        "t [s]",  "t (s)",     "t_s",        "Zeit [s]", "X_Value", "Relative Time",
+        "sec",    "Temps (s)", "Tiempo [s]", "Time [s]", "TIME",    "Timestamp",
+        "time_s", "Time (s)",  "zeit_s",     "Temps",    "tiempo",  "Elapsed Time",
+        "t",      "Time_ms",   "t [ms]",     "Zeit [us]"};
     for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
         double unit_s = strstr(names[k], "ms") ? 1e-3 : strstr(names[k], "us") ? 1e-6 : 1.0;
         char text[4096];
@@ -197,7 +143,7 @@ test_each_time_column_spelling_is_taken_for_time(void **state)
         n += snprintf(text + n, sizeof text - (size_t)n, "%d,%d\n", i, i % 3);
     tu_write(tu_path(dir, "v.csv"), text);
     write_sidecar(tu_path(dir, "v.ini"), "v.csv", "fs_hz = 10", one_ms2);
-    refused(tu_path(dir, "v.ini"), "column 1 ('Time [V]') rises", NULL);
+    tr_refused(tu_path(dir, "v.ini"), "column 1 ('Time [V]') rises", NULL);
     tu_rmdir(dir);
 }
 
@@ -218,7 +164,7 @@ test_the_sidecar_names_the_time_column_by_number_or_header(void **state)
     for (size_t k = 0; k < 3; k++) {
         write_sidecar(tu_path(dir, "m.ini"), "m.csv", ways[k], two_g);
         gr_recording rec;
-        double *x = read_all(tu_path(dir, "m.ini"), &rec);
+        double *x = tr_read_all(tu_path(dir, "m.ini"), &rec, (size_t)-1);
         assert_true(rec.fs_hz == 100.0);
         assert_int_equal(rec.file_channels, 2);
         for (int i = 0; i < 20; i++) {
@@ -228,11 +174,11 @@ test_the_sidecar_names_the_time_column_by_number_or_header(void **state)
         free(x);
     }
     write_sidecar(tu_path(dir, "m.ini"), "m.csv", "time_column = Zeit", two_g);
-    refused(tu_path(dir, "m.ini"), "m.ini:7: time_column names a column", "'Zeit'");
+    tr_refused(tu_path(dir, "m.ini"), "m.ini:7: time_column names a column", "'Zeit'");
     write_sidecar(tu_path(dir, "m.ini"), "m.csv", "time_column = 4", two_g);
-    refused(tu_path(dir, "m.ini"), "time_column = 4, but the file has 3 columns", NULL);
+    tr_refused(tu_path(dir, "m.ini"), "time_column = 4, but the file has 3 columns", NULL);
     write_sidecar(tu_path(dir, "m.ini"), "m.csv", "time_column = 0", two_g);
-    refused(tu_path(dir, "m.ini"), "m.ini:7: time_column must be", NULL);
+    tr_refused(tu_path(dir, "m.ini"), "m.ini:7: time_column must be", NULL);
     tu_rmdir(dir);
 }
 
@@ -242,24 +188,24 @@ test_a_unit_the_file_states_is_checked_against_the_sidecar(void **state)
     (void)state;
     char *dir = tu_tempdir();
     /* dewesoft.csv states [g]; read as m/s^2 with scale 1 it would be 9.8 times low. */
-    write_sidecar(tu_path(dir, "d.ini"), fixture("dewesoft.csv"), "", two_ms2);
-    refused(tu_path(dir, "d.ini"), "[channel.1] says unit = m/s^2 with scale 1", "states 'g'");
+    write_sidecar(tu_path(dir, "d.ini"), tr_fixture("text/", "dewesoft.csv"), "", two_ms2);
+    tr_refused(tu_path(dir, "d.ini"), "[channel.1] says unit = m/s^2 with scale 1", "states 'g'");
     /* The scale between them is the calibration: accepted, and applied. */
-    write_sidecar(tu_path(dir, "d.ini"), fixture("dewesoft.csv"), "",
+    write_sidecar(tu_path(dir, "d.ini"), tr_fixture("text/", "dewesoft.csv"), "",
                   "[channel.1]\nname = a1\nlocation = base\ndirection = y\nunit = m/s^2\n"
                   "scale = 9.80665\n");
     gr_recording rec;
-    double *x = read_all(tu_path(dir, "d.ini"), &rec);
+    double *x = tr_read_all(tu_path(dir, "d.ini"), &rec, (size_t)-1);
     for (size_t i = 0; i < 12; i++)
         assert_true(fabs(x[i] - round(sin(0.7 * (double)i) * 1e6) / 1e6 * 9.80665) < 1e-14);
     free(x);
     /* german.csv states m/s² (UTF-8): g with scale 1 is refused the same way. */
-    write_sidecar(tu_path(dir, "g.ini"), fixture("german.csv"), "", two_g);
-    refused(tu_path(dir, "g.ini"), "says unit = g with scale 1", "m/s\xC2\xB2");
+    write_sidecar(tu_path(dir, "g.ini"), tr_fixture("text/", "german.csv"), "", two_g);
+    tr_refused(tu_path(dir, "g.ini"), "says unit = g with scale 1", "m/s\xC2\xB2");
     /* A unit row that contradicts the header's bracket. */
     tu_write(tu_path(dir, "c.csv"), "t [s];a1 [g]\ns;m/s^2\n0;1\n0,01;2\n0,02;3\n");
     write_sidecar(tu_path(dir, "c.ini"), "c.csv", "", one_ms2);
-    refused(tu_path(dir, "c.ini"), "c.csv:2: the unit row says 'm/s^2' for column 2", NULL);
+    tr_refused(tu_path(dir, "c.ini"), "c.csv:2: the unit row says 'm/s^2' for column 2", NULL);
     tu_rmdir(dir);
 }
 
@@ -270,13 +216,13 @@ test_messages_quote_the_files_own_text(void **state)
     char *dir = tu_tempdir();
     tu_write(tu_path(dir, "q.csv"), "a;b\n1,5;2\n0.1,0.2;3\n");
     write_sidecar(tu_path(dir, "q.ini"), "q.csv", "fs_hz = 10", two_g);
-    refused(tu_path(dir, "q.ini"), "q.csv:3: column 1 is not a number: '0.1,0.2'", NULL);
+    tr_refused(tu_path(dir, "q.ini"), "q.csv:3: column 1 is not a number: '0.1,0.2'", NULL);
     tu_write(tu_path(dir, "r.csv"), "a;b\n1,5;2\n1,5;2;7\n");
     write_sidecar(tu_path(dir, "r.ini"), "r.csv", "fs_hz = 10", two_g);
-    refused(tu_path(dir, "r.ini"), "r.csv:3: ragged row", NULL);
+    tr_refused(tu_path(dir, "r.ini"), "r.csv:3: ragged row", NULL);
     tu_write(tu_path(dir, "n.csv"), "a;b\n1,5;2\n1,5;inf\n");
     write_sidecar(tu_path(dir, "n.ini"), "n.csv", "fs_hz = 10", two_g);
-    refused(tu_path(dir, "n.ini"), "n.csv:3: column 2 is not a finite number: 'inf'", NULL);
+    tr_refused(tu_path(dir, "n.ini"), "n.csv:3: column 2 is not a finite number: 'inf'", NULL);
     tu_rmdir(dir);
 }
 
@@ -302,7 +248,7 @@ test_rounded_time_columns_give_the_daq_rate(void **state)
         assert_int_equal(fclose(f), 0);
         write_sidecar(tu_path(dir, "r.ini"), "r.csv", cases[c].extra, one_ms2);
         gr_recording rec;
-        double *x = read_all(tu_path(dir, "r.ini"), &rec);
+        double *x = tr_read_all(tu_path(dir, "r.ini"), &rec, (size_t)-1);
         if (rec.fs_hz != cases[c].fs_hz)
             fail_msg("%.0f Hz at %g s: read %.17g Hz", cases[c].fs_hz, cases[c].quantum_s,
                      rec.fs_hz);
@@ -319,7 +265,7 @@ test_rounded_time_columns_give_the_daq_rate(void **state)
                 fprintf(f, "%.9f,%zu\n", (double)i / 4096, i % 7);
         assert_int_equal(fclose(f), 0);
         write_sidecar(tu_path(dir, "d.ini"), "d.csv", given ? "fs_hz = 4096" : "", one_ms2);
-        refused(tu_path(dir, "d.ini"), "d.csv:", "dropped or repeated");
+        tr_refused(tu_path(dir, "d.ini"), "d.csv:", "dropped or repeated");
     }
     tu_rmdir(dir);
 }
@@ -343,7 +289,7 @@ test_a_file_of_4096_columns_reads_its_last_column(void **state)
                   "[channel.4096]\nname = last\nlocation = base\ndirection = z\nunit = g\n"
                   "scale = 2\n");
     gr_recording rec;
-    double *x = read_all(tu_path(dir, "w.ini"), &rec);
+    double *x = tr_read_all(tu_path(dir, "w.ini"), &rec, (size_t)-1);
     assert_int_equal(rec.file_channels, 4096);
     assert_int_equal(rec.nch, 1);
     for (int i = 0; i < 30; i++)
@@ -412,8 +358,8 @@ static ka_lines
 ka_wav(const char *dir, const double *x)
 {
     gr_channel_desc ch = {1, "a1", "base", "y", GR_UNIT_M_S2, 1.0};
-    gr_rec_write_cfg wc = {GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", KA_FS, NULL, NULL,
-                           32, 703, 1, &ch};
+    gr_rec_write_cfg wc = {
+        GR_REC_FLOAT_WAV, GR_PROVENANCE_SYNTHETIC, "t", KA_FS, NULL, NULL, 32, 703, 1, &ch};
     gr_rec_writer *w = gr_rec_writer_open(tu_path(dir, "wav.ini"), "ka.wav", &wc);
     assert_non_null(w);
     assert_int_equal(gr_rec_writer_write(w, x, KA_N), GR_OK);
@@ -455,14 +401,14 @@ test_reading_leaves_the_file_as_it_was(void **state)
 {
     (void)state;
     char *dir = tu_tempdir();
-    write_sidecar(tu_path(dir, "d.ini"), fixture("dewesoft.csv"), "", two_g);
+    write_sidecar(tu_path(dir, "d.ini"), tr_fixture("text/", "dewesoft.csv"), "", two_g);
     struct stat before, after;
-    char *bytes = tu_read(fixture("dewesoft.csv"));
-    assert_int_equal(stat(fixture("dewesoft.csv"), &before), 0);
+    char *bytes = tu_read(tr_fixture("text/", "dewesoft.csv"));
+    assert_int_equal(stat(tr_fixture("text/", "dewesoft.csv"), &before), 0);
     gr_recording rec;
-    free(read_all(tu_path(dir, "d.ini"), &rec));
-    assert_int_equal(stat(fixture("dewesoft.csv"), &after), 0);
-    char *again = tu_read(fixture("dewesoft.csv"));
+    free(tr_read_all(tu_path(dir, "d.ini"), &rec, (size_t)-1));
+    assert_int_equal(stat(tr_fixture("text/", "dewesoft.csv"), &after), 0);
+    char *again = tu_read(tr_fixture("text/", "dewesoft.csv"));
     assert_string_equal(bytes, again);
     assert_true(before.st_mtim.tv_sec == after.st_mtim.tv_sec
                 && before.st_mtim.tv_nsec == after.st_mtim.tv_nsec);
@@ -491,14 +437,14 @@ test_channels_take_their_sensor_from_a_calibration_table(void **state)
              "[sensor.2]\nserial = SN-777\nsensitivity_mV_per_m_s2 = 10.2\n"
              "location = base\ndirection = z\n");
     tu_write(tu_path(dir, "rec/v.csv"), "t [s];u1 [V];u2 [V];u3 [V]\n0;0,5;1;0,25\n0,01;-1;2;1\n"
-             "0,02;0,25;-0,5;3\n");
+                                        "0,02;0,25;-0,5;3\n");
     const char *chans =
         "[channel.1]\nname = a\nsensor = 12345\n"
         "[channel.2]\nname = b\nsensor = SN-777\nunit = g\n"
         "[channel.3]\nname = c\nsensor = 12345\nlocation = output-bearing-cover\nscale = 2\n";
     write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "calibration = ../sensors/rig-a.ini", chans);
     gr_recording rec;
-    double *x = read_all(tu_path(dir, "rec/v.ini"), &rec);
+    double *x = tr_read_all(tu_path(dir, "rec/v.ini"), &rec, (size_t)-1);
     assert_int_equal(rec.nch, 3);
     assert_string_equal(rec.ch[0].location, "input-bearing-cover");
     assert_string_equal(rec.ch[0].direction, "y");
@@ -517,20 +463,21 @@ test_channels_take_their_sensor_from_a_calibration_table(void **state)
     /* An unknown serial, no table, a duplicate serial, a channel with no location. */
     write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "calibration = ../sensors/rig-a.ini",
                   "[channel.1]\nname = a\nsensor = 999\n");
-    refused(tu_path(dir, "rec/v.ini"), "v.ini:10: [channel.1] names sensor 999", "rig-a.ini");
+    tr_refused(tu_path(dir, "rec/v.ini"), "v.ini:10: [channel.1] names sensor 999", "rig-a.ini");
     write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "", "[channel.1]\nname = a\nsensor = 1\n");
-    refused(tu_path(dir, "rec/v.ini"), "names no calibration table", NULL);
+    tr_refused(tu_path(dir, "rec/v.ini"), "names no calibration table", NULL);
     write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "calibration = ../sensors/none.ini",
                   "[channel.1]\nname = a\nsensor = 1\n");
-    refused(tu_path(dir, "rec/v.ini"), "v.ini:7: cannot open the calibration table", "none.ini");
+    tr_refused(tu_path(dir, "rec/v.ini"), "v.ini:7: cannot open the calibration table", "none.ini");
     tu_write(tu_path(dir, "sensors/dup.ini"), "[sensor.1]\nserial = 5\nsensitivity_mV_per_g = 1\n"
-             "[sensor.2]\nserial = 5\nsensitivity_mV_per_g = 2\n");
+                                              "[sensor.2]\nserial = 5\nsensitivity_mV_per_g = 2\n");
     write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "calibration = ../sensors/dup.ini",
                   "[channel.1]\nname = a\nsensor = 5\nlocation = base\ndirection = x\n");
-    refused(tu_path(dir, "rec/v.ini"), "dup.ini:5: [sensor.2] has the serial of [sensor.1]", NULL);
+    tr_refused(tu_path(dir, "rec/v.ini"), "dup.ini:5: [sensor.2] has the serial of [sensor.1]",
+               NULL);
     write_sidecar(tu_path(dir, "rec/v.ini"), "v.csv", "",
                   "[channel.1]\nname = a\ndirection = x\nunit = g\nscale = 1\n");
-    refused(tu_path(dir, "rec/v.ini"), "[channel.1] needs location", NULL);
+    tr_refused(tu_path(dir, "rec/v.ini"), "[channel.1] needs location", NULL);
     tu_rmdir(dir);
 }
 
@@ -561,8 +508,9 @@ test_sidecar_writes_a_skeleton_from_the_header_that_loads_once_completed(void **
     (void)state;
     char *dir = tu_tempdir();
     tu_write(tu_path(dir, "rig.ini"), "[sensor.1]\nserial = 4711\nsensitivity_mV_per_g = 100\n"
-             "location = base\ndirection = z\n");
-    tu_write(tu_path(dir, "x.csv"), "Zeit [s];acc 4711 [V];b [g]\n0;0,5;1\n0,01;-1;2\n0,02;0,25;3\n");
+                                      "location = base\ndirection = z\n");
+    tu_write(tu_path(dir, "x.csv"),
+             "Zeit [s];acc 4711 [V];b [g]\n0;0,5;1\n0,01;-1;2\n0,02;0,25;3\n");
     char *before = tu_read(tu_path(dir, "x.csv"));
     tu_result r = tu_run("sidecar", "--calibration", tu_path(dir, "rig.ini"), "-o",
                          tu_path(dir, "x.ini"), tu_path(dir, "x.csv"), NULL);
@@ -587,7 +535,7 @@ test_sidecar_writes_a_skeleton_from_the_header_that_loads_once_completed(void **
     static const char *const values[] = {"measured", "test rig A", "30", "750", "base", "x"};
     fill_todos(full, values, 6);
     tu_write(tu_path(dir, "x.ini"), full);
-    double *x = read_all(tu_path(dir, "x.ini"), &rec);
+    double *x = tr_read_all(tu_path(dir, "x.ini"), &rec, (size_t)-1);
     assert_true(rec.fs_hz == 100.0);
     assert_int_equal(rec.nch, 2);
     assert_true(fabs(x[0] - 5.0) < 1e-12 && x[1] == 1.0); /* 0.5 V at 100 mV/g */
