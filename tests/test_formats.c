@@ -725,6 +725,11 @@ test_mat_files_of_scipy_and_matio_read_their_established_values(void **state)
     nm.b[0xaf] = 0x4d; /* the name's tag at byte 168: length 0x4d00000a */
     write_bytes(tu_path(dir, "n.mat"), &nm);
     write_sidecar(tu_path(dir, "n.ini"), "n.mat", "fs_hz = 100", 1);
+    /* A compressed variable is inflated and checked before libmatio reads it (a fuzzer's
+     * finding: libmatio asked for 1.5 GB from this 265-byte file). */
+    write_sidecar(tu_path(dir, "z.ini"), tr_fixture("", "mat/fuzz-oom-compressed.mat"),
+                  "fs_hz = 100", 1);
+    tr_refused(tu_path(dir, "z.ini"), "compressed element at byte 128", NULL);
     tr_refused(tu_path(dir, "n.ini"), "n.mat: element at byte 168 says 1291845642 bytes", NULL);
     /* Dimensions of a reserved type, or negative (a fuzzer's finding: libmatio asked for
      * 2 GB from the 272 bytes): refused before libmatio reads them. The dims tag is at byte

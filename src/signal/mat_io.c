@@ -24,6 +24,7 @@
 #include "gearrig/recording.h"
 
 #include <matio.h>
+#include <zlib.h>
 
 #include <errno.h>
 #include <math.h>
@@ -341,11 +342,75 @@ check_dims(FILE *f, const char *path, uint64_t at, uint64_t n)
     return GR_OK;
 }
 
-/* Every element in [at, end) fits in it, and so does every sub-element of an uncompressed
- * miMATRIX (14), recursively to a depth of 8: libmatio trusts a name's or a variable's
- * length and allocates it before reading (a 1.3 GB name in a 272-byte file was a fuzzer's
- * finding), and reads a variable cut short without a word (the rest comes back as zeros).
- * miCOMPRESSED (15) elements are checked as a whole only. */
+static int check_elements(FILE *f, const char *path, uint64_t at, uint64_t end, int depth);
+
+/* What a compressed (v7) element inflates to, at most this: libmatio inflates it too, so
+ * its elements are checked as the uncompressed ones are (a fuzzer's finding: a name claiming
+ * 1.5 GB inside a zlib stream). A larger variable is refused: save it as v7.3 or v6. */
+#define MAT_INFLATED_MAX ((uint64_t)256 << 20)
+
+/* The miCOMPRESSED element at byte at (its n bytes of zlib stream after the tag) inflated
+ * into memory and its elements checked there. */
+static int
+check_compressed(FILE *f, const char *path, uint64_t at, uint64_t n, int depth)
+{
+    unsigned char *in = NULL, *out = NULL;
+    size_t cap = 0;
+    int rc = GR_OK;
+    z_stream z = {0};
+    if (n == 0 || n > MAT_INFLATED_MAX)
+        return gr_error(GR_EFORMAT, "%s: compressed element at byte %llu of %llu bytes (at most "
+                        "%llu are read)", path, (unsigned long long)at, (unsigned long long)n,
+                        (unsigned long long)MAT_INFLATED_MAX);
+    if (!(in = malloc(n)) || fseeko(f, (off_t)(at + 8), SEEK_SET) != 0 || fread(in, 1, n, f) != n
+        || inflateInit(&z) != Z_OK) {
+        free(in);
+        return gr_error(GR_EFORMAT, "%s: compressed element at byte %llu cannot be read", path,
+                        (unsigned long long)at);
+    }
+    z.next_in = in;
+    z.avail_in = (uInt)n;
+    int zr = Z_OK;
+    while (zr == Z_OK) {
+        if (z.total_out == cap) {
+            size_t grow = cap ? cap * 2 : 65536;
+            unsigned char *o = grow <= MAT_INFLATED_MAX ? realloc(out, grow) : NULL;
+            if (!o) {
+                rc = gr_error(GR_EFORMAT, "%s: compressed element at byte %llu inflates beyond "
+                              "%llu bytes (save it as MAT v7.3 or v6)", path,
+                              (unsigned long long)at, (unsigned long long)MAT_INFLATED_MAX);
+                break;
+            }
+            out = o;
+            cap = grow;
+        }
+        z.next_out = out + z.total_out;
+        z.avail_out = (uInt)(cap - z.total_out);
+        zr = inflate(&z, Z_NO_FLUSH);
+    }
+    if (rc == GR_OK && zr != Z_STREAM_END)
+        rc = gr_error(GR_EFORMAT, "%s: compressed element at byte %llu is not a whole zlib "
+                      "stream (%s)", path, (unsigned long long)at, z.msg ? z.msg : "cut short");
+    size_t len = z.total_out;
+    inflateEnd(&z);
+    free(in);
+    FILE *m = rc == GR_OK ? fmemopen(out, len, "rb") : NULL;
+    if (rc == GR_OK && !m)
+        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", path);
+    if (m) {
+        rc = check_elements(m, path, 0, len, depth + 1);
+        fclose(m);
+    }
+    free(out);
+    return rc;
+}
+
+/* Every element in [at, end) fits in it, and so does every sub-element of a miMATRIX (14),
+ * recursively to a depth of 8, also inside a miCOMPRESSED (15) one once inflated: libmatio
+ * trusts a name's or a variable's length and allocates it before reading (a 1.3 GB name in
+ * a 272-byte file was a fuzzer's finding), and reads a variable cut short without a word
+ * (the rest comes back as zeros). Byte offsets inside a compressed element are of its
+ * inflated bytes. */
 static int
 check_elements(FILE *f, const char *path, uint64_t at, uint64_t end, int depth)
 {
@@ -360,6 +425,11 @@ check_elements(FILE *f, const char *path, uint64_t at, uint64_t end, int depth)
                             "follow it%s", path, (unsigned long long)at, (unsigned long long)n,
                             (unsigned long long)(end - at - 8),
                             depth ? " in the variable that holds it" : ": truncated");
+        if ((type & 0xffff) == 15 && !(type >> 16) && depth < 8) {
+            int rc = check_compressed(f, path, at, n, depth);
+            if (rc != GR_OK)
+                return rc;
+        }
         if ((type & 0xffff) == 14 && depth < 8 && n > 0) {
             int rc = check_dims(f, path, at + 8, n);
             if (rc == GR_OK)
