@@ -6,13 +6,13 @@
  * Lyapunov exponent estimated (lyapunov.h). The base point is the config's [operating]
  * point (Table 4: damping 0.05, backlash 40 um, bearing clearance 20 um, 382 N*m), with
  * Omega from its speed unless --omega sets it (Tables 5-7 fix Omega). This file parses and
- * checks the options; the journal is opened by gearsys.h, the outputs are sweep_out.h's.
+ * checks the options; the run and its outputs are sweep_job.h's.
  */
 #include "cli.h"
 #include "options.h"
 
 #include "gearrig/error.h"
-#include "gearrig/progress.h"
+#include "gearrig/sweep_job.h"
 #include "gearrig/sweep_out.h"
 
 #include <math.h>
@@ -126,13 +126,6 @@ static const cli_command sweep_cmd = {
              "Each point continues from its neighbour's final state, within its chain.\n",
 };
 
-static void
-warn_full_disk(const char *msg, void *ctx)
-{
-    (void)ctx;
-    cli_warn("%s", msg);
-}
-
 /* The checks of the options among themselves: CLI_OPTS_GO, or the exit status. */
 static int
 check_options(options *o, int operands)
@@ -207,18 +200,20 @@ open_model(const options *o, const char *config, gr_gearsys_param which, const g
  * speaks under MPI). A torus has lambda_max = 0: a quasi-periodic point contracting beyond
  * the chaotic side's bar is flagged (sweep_out.h), its class kept as docs/sweeps.md gives. */
 static int
-finish(const options *o, const gr_sweep_out_info *in, const gr_sweep *s, int rc, bool writer)
+finish(const options *o, const gr_sweep_job_end *end, int rc)
 {
-    int status = rc == GR_OK ? CLI_EXIT_OK : cli_fail();
-    char msg[4096];
-    if (status == CLI_EXIT_OK && gr_sweep_out_failed(in, s, msg, sizeof msg)) {
-        if (writer)
-            cli_print_message(o->allow_failed ? "gearrig: warning: " : "gearrig: ", msg);
+    if (rc != GR_OK)
+        return cli_fail();
+    int status = CLI_EXIT_OK;
+    if (end->failed) {
+        if (end->writer)
+            cli_print_message(o->allow_failed ? "gearrig: warning: " : "gearrig: ",
+                              end->failed_msg);
         if (!o->allow_failed)
             status = CLI_EXIT_FAIL;
     }
-    if (status == CLI_EXIT_OK && gr_sweep_out_contracting(in, s, msg, sizeof msg) && writer)
-        cli_warn("%s", msg);
+    if (status == CLI_EXIT_OK && end->contracting && end->writer)
+        cli_warn("%s", end->contracting_msg);
     return status;
 }
 
@@ -242,7 +237,6 @@ sweep_main(int argc, char **argv)
         return st;
     static const gr_sweep_dir directions[] = {GR_SWEEP_UP, GR_SWEEP_DOWN, GR_SWEEP_BOTH};
     bool lyap = o.lyap || o.lyap_periods >= 0; /* --lyapunov-periods implies --lyapunov */
-    double y0[GR_DYN_NSTATE];
     gr_sweep_cfg cfg = {
         .from = o.from,
         .to = o.to,
@@ -253,7 +247,6 @@ sweep_main(int argc, char **argv)
         .lyapunov = lyap,
         .lyap = {.periods = o.lyap_periods < 0 ? 0 : o.lyap_periods},
         .threads = (int)o.threads,
-        .y0 = y0,
         .floquet = o.floquet,
         .continue_from = o.from_transient ? GR_CONTINUE_TRANSIENT : GR_CONTINUE_SAMPLES,
     };
@@ -261,45 +254,18 @@ sweep_main(int argc, char **argv)
     gr_gearsys_model m;
     if ((st = open_model(&o, config, which, &cfg, &m)) != CLI_OPTS_GO)
         return st;
-    gr_gearsys_start(&m.g, y0);
-    gr_progress prog; /* on a terminal only, every point */
-    gr_progress_start(&prog, isatty(STDERR_FILENO) ? stderr : NULL, 0.0, 0.0);
-    cfg.progress = gr_sweep_out_progress;
-    cfg.progress_ctx = &prog;
-    int rc = GR_OK;
-    char jpath[4096];
-    gr_sweep_journal *jr = NULL;
-    if (o.journal
-        && !(jr = gr_gearsys_model_journal_open(&m, config, !o.hold_torque, o.journal, &cfg, jpath,
-                                                sizeof jpath)))
-        rc = GR_EIO;
-    else if (jr && gr_sweep_journal_resumed(jr) && prog.f) {
-        char said[4200];
-        snprintf(said, sizeof said, "%zu points resumed from %s", gr_sweep_journal_resumed(jr),
-                 jpath);
-        cli_print_message("sweep: ", said);
-    }
-    gr_sweep s = {0};
-    if (rc == GR_OK)
-        rc = gr_sweep_run(&m.sys, &m.g, &cfg, &s);
-    /* With MPI every rank holds the whole sweep: rank 0 alone writes. */
-    bool writer = gr_sweep_mpi_rank() == 0;
-    gr_sweep_out_files files = {.journal = jr,
-                                .csv = writer ? o.csv : NULL,
-                                .points = writer ? o.points : NULL,
-                                .base = &m.g,
-                                .wait_max_s = GR_SWEEP_OUT_FULL_DISK_WAIT_S,
-                                .warn = warn_full_disk};
-    rc = gr_sweep_out_write(&files, &s, rc);
-    gr_sweep_out_info in = {m.gs.name, config, o.param, which, &m.g, gr_dynamics_wn(&m.p),
-                            o.from,    o.to,   o.steps};
-    bool on_stdout = o.json || gr_outfile_is_stdout(o.csv) || gr_outfile_is_stdout(o.points);
-    if (rc == GR_OK && writer && o.json)
-        rc = gr_sweep_out_json(stdout, &in, &s);
-    else if (rc == GR_OK && writer && !on_stdout) /* stdout holds a CSV alone */
-        gr_sweep_out_table(stdout, &in, &s);
-    st = finish(&o, &in, &s, rc, writer);
-    gr_sweep_free(&s);
+    gr_sweep_job job = {.config = config,
+                        .param = o.param,
+                        .which = which,
+                        .hold_power = !o.hold_torque,
+                        .csv = o.csv,
+                        .points = o.points,
+                        .journal = o.journal,
+                        .json = o.json,
+                        .progress = isatty(STDERR_FILENO) ? stderr : NULL, /* a terminal only */
+                        .say = cli_print_message};
+    gr_sweep_job_end end;
+    st = finish(&o, &end, gr_sweep_job_run(&job, &m, &cfg, &end));
     gr_gearsys_model_free(&m);
     return st;
 }

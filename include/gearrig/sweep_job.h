@@ -1,0 +1,45 @@
+/* include/gearrig/sweep_job.h: one `gearrig sweep` run, from its model to its outputs.
+ *
+ * gr_sweep_job_run() takes a model at its base point (gearsys.h) and a sweep configuration
+ * whose options are parsed and checked, and does the rest of the command: the start from
+ * the static equilibrium, the progress line, the journal (opened, resumed from, closed),
+ * the sweep itself, the CSV, the points and the journal written (sweep_out.h), and the
+ * point table or the JSON document on stdout. What is said on stderr goes through the
+ * job's say callback; the messages on failed and contracting points come back in the
+ * result, for the caller to print and to choose its exit status by.
+ */
+#ifndef GEARRIG_SWEEP_JOB_H
+#define GEARRIG_SWEEP_JOB_H
+
+#include "gearrig/gearsys.h"
+#include "gearrig/sweep.h"
+
+#include <stdbool.h>
+#include <stdio.h>
+
+typedef struct {
+    const char *config;       /* the config as named */
+    const char *param;        /* the swept parameter as named */
+    gr_gearsys_param which;   /* the same, parsed */
+    bool hold_power;          /* the [operating] power held (the torque P / w at each Omega) */
+    const char *csv, *points; /* the outputs' paths ("-": stdout), NULL: none */
+    const char *journal;      /* the journal's path, NULL: none */
+    bool json;                /* the JSON document on stdout instead of the table */
+    FILE *progress;           /* the progress line's stream (a terminal), NULL: none */
+    /* stderr: prefix and message ("sweep: ", "gearrig: warning: "); never NULL */
+    void (*say)(const char *prefix, const char *msg);
+} gr_sweep_job;
+
+typedef struct {
+    bool writer;      /* this rank wrote the outputs (rank 0 under MPI; always without) */
+    bool failed;      /* points failed: failed_msg says which (gr_sweep_out_failed) */
+    bool contracting; /* quasi-periodic points contract: contracting_msg */
+    char failed_msg[4096], contracting_msg[4096];
+} gr_sweep_job_end;
+
+/* Runs the sweep of cfg (its y0 filled here) on m and writes its outputs. Returns GR_OK or
+ * the error (gr_error_msg()); end is filled on GR_OK. m stays the caller's. */
+int gr_sweep_job_run(const gr_sweep_job *job, gr_gearsys_model *m, gr_sweep_cfg *cfg,
+                     gr_sweep_job_end *end);
+
+#endif

@@ -1,0 +1,95 @@
+/* src/report/sweep_job.c: one `gearrig sweep` run after its options (sweep_job.h).
+ *
+ * The order is the command's: the start point, the progress line, the journal (whose
+ * resumed points are said on a terminal only), the sweep, the files, then stdout. With MPI
+ * every rank holds the whole sweep and rank 0 alone writes. A full disk is waited out
+ * (GR_SWEEP_OUT_FULL_DISK_WAIT_S) with a warning through the job's say. Moved out of
+ * src/cli/cmd_sweep.c unchanged in what it writes (mk/same-bytes.sh).
+ */
+#include "gearrig/sweep_job.h"
+
+#include "gearrig/dynamics.h"
+#include "gearrig/error.h"
+#include "gearrig/outfile.h"
+#include "gearrig/progress.h"
+#include "gearrig/sweep_out.h"
+
+#include <stdio.h>
+#include <string.h>
+
+typedef void say_fn(const char *prefix, const char *msg);
+
+static void
+warn_full_disk(const char *msg, void *ctx)
+{
+    say_fn **say = ctx;
+    (*say)("gearrig: warning: ", msg);
+}
+
+/* The journal of the run, or NULL with *rc GR_EIO; its resumed points said on a terminal. */
+static gr_sweep_journal *
+open_journal(const gr_sweep_job *job, gr_gearsys_model *m, gr_sweep_cfg *cfg,
+             const gr_progress *prog, int *rc)
+{
+    char jpath[4096];
+    gr_sweep_journal *jr = gr_gearsys_model_journal_open(m, job->config, job->hold_power,
+                                                         job->journal, cfg, jpath, sizeof jpath);
+    if (!jr) {
+        *rc = GR_EIO;
+        return NULL;
+    }
+    if (gr_sweep_journal_resumed(jr) && prog->f) {
+        char said[4200];
+        snprintf(said, sizeof said, "%zu points resumed from %s", gr_sweep_journal_resumed(jr),
+                 jpath);
+        job->say("sweep: ", said);
+    }
+    return jr;
+}
+
+int
+gr_sweep_job_run(const gr_sweep_job *job, gr_gearsys_model *m, gr_sweep_cfg *cfg,
+                 gr_sweep_job_end *end)
+{
+    double y0[GR_DYN_NSTATE];
+    memset(end, 0, sizeof *end);
+    cfg->y0 = y0;
+    gr_gearsys_start(&m->g, y0);
+    gr_progress prog; /* every point */
+    gr_progress_start(&prog, job->progress, 0.0, 0.0);
+    cfg->progress = gr_sweep_out_progress;
+    cfg->progress_ctx = &prog;
+    int rc = GR_OK;
+    gr_sweep_journal *jr = job->journal ? open_journal(job, m, cfg, &prog, &rc) : NULL;
+    gr_sweep s = {0};
+    if (rc == GR_OK)
+        rc = gr_sweep_run(&m->sys, &m->g, cfg, &s);
+    end->writer = gr_sweep_mpi_rank() == 0;
+    say_fn *say = job->say;
+    gr_sweep_out_files files = {.journal = jr,
+                                .csv = end->writer ? job->csv : NULL,
+                                .points = end->writer ? job->points : NULL,
+                                .base = &m->g,
+                                .wait_max_s = GR_SWEEP_OUT_FULL_DISK_WAIT_S,
+                                .warn = warn_full_disk,
+                                .warn_ctx = &say};
+    rc = gr_sweep_out_write(&files, &s, rc);
+    gr_sweep_out_info in = {m->gs.name, job->config, job->param,
+                            job->which, &m->g,       gr_dynamics_wn(&m->p),
+                            cfg->from,  cfg->to,     cfg->steps};
+    bool on_stdout =
+        job->json || gr_outfile_is_stdout(job->csv) || gr_outfile_is_stdout(job->points);
+    if (rc == GR_OK && end->writer && job->json)
+        rc = gr_sweep_out_json(stdout, &in, &s);
+    else if (rc == GR_OK && end->writer && !on_stdout) /* stdout holds a CSV alone */
+        gr_sweep_out_table(stdout, &in, &s);
+    if (rc == GR_OK) {
+        end->failed = gr_sweep_out_failed(&in, &s, end->failed_msg, sizeof end->failed_msg);
+        end->contracting =
+            gr_sweep_out_contracting(&in, &s, end->contracting_msg, sizeof end->contracting_msg);
+    }
+    gr_sweep_free(&s);
+    cfg->y0 = NULL; /* this call's own */
+    cfg->progress_ctx = NULL;
+    return rc;
+}
