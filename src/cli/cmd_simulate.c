@@ -2,8 +2,9 @@
  *
  * For each condition (Table 8) of a gear config, the virtual sensor (vsensor.h) simulates
  * it and writes it as an ordinary recording, DIR/<design>-<id>.wav with its sidecar .ini,
- * provenance = synthetic; simulate_out.h prints the summary (text or JSON) and writes the
- * optional time histories (--csv). This file parses the options and calls them.
+ * provenance = synthetic; simulate_job.h runs the conditions, and simulate_out.h prints the
+ * summary (text or JSON) and writes the optional time histories (--csv). This file parses
+ * the options and calls them.
  *
  * CONFIG "-" reads the config from stdin. It is spooled to an unnamed temporary file first
  * (gr_hash_spool_stdin), so that it can be both hashed (the sidecar's provenance) and
@@ -15,7 +16,7 @@
 
 #include "gearrig/error.h"
 #include "gearrig/hash.h"
-#include "gearrig/progress.h"
+#include "gearrig/simulate_job.h"
 #include "gearrig/simulate_out.h"
 
 #include <stddef.h>
@@ -81,16 +82,6 @@ static const cli_command simulate_cmd = {
              "DIR/<design>-<ID>.ini (provenance = synthetic), both whole or not at all. CONFIG\n"
              "'-' reads stdin; the sidecar then names it <stdin> with its hash.\n",
 };
-
-/* Text mode: each warning on stderr, naming the config and condition. */
-static void
-warn_text(const gr_gearset *gs, const gr_vsensor_cfg *v, const gr_vsensor_run *r)
-{
-    char msg[GR_VSENSOR_MAX_WARNINGS][GR_VSENSOR_WARNING_LEN];
-    size_t nw = gr_vsensor_warnings(gs, r, msg, GR_VSENSOR_MAX_WARNINGS);
-    for (size_t i = 0; i < nw; i++)
-        cli_warn("%s [condition.%s]: %s", gr_simulate_out_config_name(v), r->id, msg[i]);
-}
 
 /* The options into v: CLI_OPTS_GO, or the exit status. */
 static int
@@ -162,37 +153,17 @@ cmd_simulate(int argc, char **argv)
     if ((st = check_csv(&o, &v, &gs, ids, n)) != CLI_OPTS_GO)
         return st;
     /* A person watching, for a condition longer than 2 s: a log or a pipe gets none. */
-    FILE *watch = !o.quiet && isatty(STDERR_FILENO) ? stderr : NULL;
-    gr_simulate_out_watch prog = {0};
-    v.progress = gr_simulate_out_progress;
-    v.progress_ctx = &prog;
-    gr_json *root = o.json ? (n == 1 ? gr_json_object() : gr_json_array()) : NULL;
-    for (size_t i = 0; i < n && rc == GR_OK; i++) {
-        gr_vsensor_run r;
-        prog.id = ids[i];
-        gr_progress_start(&prog.line, watch, 2.0, 0.25);
-        rc = gr_vsensor_simulate(&gs, &v, ids[i], &r);
-        gr_progress_end(&prog.line);
-        if (rc != GR_OK && r.sim.steps_estimate > GR_SIM_MAX_STEPS_ESTIMATE) {
-            cli_fail();
-            fprintf(stderr, "gearrig simulate: --allow-long runs it anyway, with a progress "
-                            "line on a terminal\n");
-            gr_vsensor_run_free(&r);
-            gr_json_destroy(root);
-            return CLI_EXIT_FAIL;
-        }
-        if (rc == GR_OK && o.csv)
-            rc = gr_simulate_out_csv(o.csv, &r);
-        if (rc == GR_OK && o.json)
-            gr_simulate_out_json(n == 1 ? root : gr_json_add_object(root, NULL), &gs, &v, &r);
-        if (rc == GR_OK && !o.json && !gr_outfile_is_stdout(o.csv)) /* stdout holds the CSV alone */
-            gr_simulate_out_text(stdout, &gs, &r);
-        if (rc == GR_OK && !o.json)
-            warn_text(&gs, &v, &r);
-        gr_vsensor_run_free(&r);
+    gr_simulate_job job = {.csv = o.csv,
+                           .json = o.json,
+                           .watch = !o.quiet && isatty(STDERR_FILENO) ? stderr : NULL,
+                           .say = cli_print_message};
+    bool too_long;
+    rc = gr_simulate_job_run(&job, &gs, &v, ids, n, &too_long);
+    if (rc != GR_OK && too_long) {
+        cli_fail();
+        fprintf(stderr, "gearrig simulate: --allow-long runs it anyway, with a progress "
+                        "line on a terminal\n");
+        return CLI_EXIT_FAIL;
     }
-    if (rc == GR_OK && o.json)
-        rc = gr_json_write(root, stdout);
-    gr_json_destroy(root);
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }
