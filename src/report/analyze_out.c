@@ -75,6 +75,471 @@ dominant_name(int d)
     return d == 1 ? "1x" : d == 2 ? "2x" : NULL;
 }
 
+/* ---- the fields ---- */
+
+/* Where a field is read: the result, its channel c, its pass (0 raw, 1 denoised), harmonic
+ * k, sideband or warning j, and the shaft of a TSA (0 pinion, 1 wheel). */
+typedef struct {
+    const gr_analyze_out *r;
+    size_t c, k, j;
+    int pass, shaft;
+} at;
+
+/* A field's value: a number (NaN: null), a whole number, a text (NULL: null), a yes/no. */
+typedef struct {
+    double x;
+    long i;
+    const char *s;
+    bool b;
+} val;
+
+typedef enum {
+    F_NUM,
+    F_INT,
+    F_STR,
+    F_BOOL,
+    F_OBJ,    /* a JSON object of the fields sub */
+    F_INLINE, /* the fields sub in the same object */
+    F_ARR,    /* a JSON array, one element (the fields sub) per item of `each` */
+} field_kind;
+
+typedef enum { EACH_CHANNEL, EACH_HARMONIC, EACH_SIDEBAND, EACH_WARNING } field_each;
+typedef enum { SET_NONE, SET_DENOISED, SET_PINION, SET_WHEEL } field_set;
+
+/* One field of the analysis: its JSON key, its value, and (for the columns of the text)
+ * a label, width and format. The text and the summary CSV take each value from its field
+ * by key (field_val), so that a value is defined once and reads the same everywhere. */
+typedef struct field field;
+struct field {
+    const char *key; /* NULL: an array's element */
+    field_kind kind;
+    val (*get)(const at *a);
+    bool accel; /* in the channel's unit; JSON has it in SI first, as <key>_m_s2 (add_accel) */
+    const field *sub;
+    size_t nsub;
+    bool (*when)(const at *a);    /* NULL: always; false: the key is left out */
+    bool (*present)(const at *a); /* F_OBJ: false writes null */
+    field_each each;              /* F_ARR */
+    field_set set;                /* F_OBJ, F_INLINE: the pass or shaft the fields read */
+    const char *col;              /* the text column's label, NULL: none */
+    int width;                    /* the text column's (negative: left-aligned) */
+    const char *fmt;              /* the text cell's, with a '*' for the width */
+};
+
+#define NF(t) (sizeof(t) / sizeof((t)[0]))
+
+static const gr_channel_desc *
+ch_at(const at *a)
+{
+    return &a->r->rec->ch[a->c];
+}
+static const gr_harmonics *
+pass_at(const at *a)
+{
+    return a->pass ? &a->r->a->den[a->c] : &a->r->a->raw[a->c];
+}
+static const gr_harmonic *
+harm_at(const at *a)
+{
+    return &pass_at(a)->h[a->k];
+}
+static const gr_speed_info *
+speed_at(const at *a)
+{
+    return &a->r->a->speed;
+}
+static const gr_shaft_tsa *
+tsa_at(const at *a)
+{
+    return &a->r->a->tsa[a->c][a->shaft];
+}
+
+/* Getters: a name, the value kind (x, i, s, b) and an expression of r, rec, an and a. */
+#define GET(fn, member, expr)                                                                      \
+    static val fn(const at *a)                                                                     \
+    {                                                                                              \
+        const gr_analyze_out *r = a->r;                                                            \
+        const gr_recording *rec = r->rec;                                                          \
+        const gr_analysis_result *an = r->a;                                                       \
+        (void)rec, (void)an;                                                                       \
+        return (val){.member = (expr)};                                                            \
+    }
+#define NUM(K, G)                                                                                  \
+    {                                                                                              \
+        .key = K, .kind = F_NUM, .get = G                                                          \
+    }
+#define ACC(K, G)                                                                                  \
+    {                                                                                              \
+        .key = K, .kind = F_NUM, .get = G, .accel = true                                           \
+    }
+#define INT(K, G)                                                                                  \
+    {                                                                                              \
+        .key = K, .kind = F_INT, .get = G                                                          \
+    }
+#define STR(K, G)                                                                                  \
+    {                                                                                              \
+        .key = K, .kind = F_STR, .get = G                                                          \
+    }
+#define BOOL(K, G)                                                                                 \
+    {                                                                                              \
+        .key = K, .kind = F_BOOL, .get = G                                                         \
+    }
+#define SUB(t) .sub = t, .nsub = NF(t)
+
+/* The recording, the analysis parameters and the speed: the document's first keys. */
+GET(rf_sidecar, s, rec->sidecar)
+GET(rf_path, s, rec->path)
+GET(rf_format, s, rec->format)
+GET(rf_prov, s, gr_recording_provenance_name(rec->provenance))
+GET(rf_source, s, rec->source)
+GET(rf_file_fs, x, rec->fs_hz)
+GET(rf_frames, i, (long)rec->frames)
+GET(rf_duration, x, (double)rec->frames / rec->fs_hz)
+GET(rf_fs, x, an->fs_hz)
+GET(rf_nfft, i, (long)an->nfft)
+GET(rf_lines, i, (long)an->lines)
+GET(rf_df, x, an->df_hz)
+GET(rf_averages, i, (long)an->averages)
+GET(rf_overlap, x, an->overlap)
+GET(rf_dof, x, an->dof)
+GET(rf_alpha, x, GR_DETECT_ALPHA)
+GET(rf_window, s, "hann")
+GET(rf_averaging, s, "linear")
+GET(rf_resampled, b, an->resampled)
+GET(rf_teeth, i, r->teeth)
+GET(rf_rpm, x, r->rpm)
+GET(rf_mesh, x, r->mesh_hz)
+GET(rf_shaft, x, r->shaft_hz)
+GET(rf_gear, s, rec->gear)
+GET(rf_condition, s, rec->condition)
+
+GET(sp_source, s, speed_source(an->speed.source))
+GET(sp_mean, x, an->speed.rpm_mean)
+GET(sp_min, x, an->speed.rpm_min)
+GET(sp_max, x, an->speed.rpm_max)
+GET(sp_nominal, x, an->speed.nominal_rpm)
+GET(sp_dev, x, an->speed.deviation_rel)
+GET(sp_search, x, an->speed.search)
+GET(sp_lines, i, an->speed.lines)
+GET(sp_labelled, b, an->speed.labelled)
+GET(sp_reason, s, an->speed.labelled ? NULL : an->speed.reason)
+
+/* The ridge's bookkeeping (speed.h): its frames, how many were kept and why the others were
+ * not, and what the profile is at the recording's ends (the kept frames' middle times
+ * first_s..last_s, continued as straight lines over from_s..first_s and last_s..to_s;
+ * from_s and to_s NaN when no profile came of it). */
+GET(ri_revs, x, an->speed.ridge_frame_revs)
+GET(ri_frame, x, an->speed.ridge_frame_s)
+GET(ri_hop, x, an->speed.ridge_hop_s)
+GET(ri_frames, i, (long)an->speed.ridge_frames)
+GET(ri_kept, i, (long)an->speed.ridge_kept)
+GET(ri_outliers, i, (long)an->speed.ridge_outliers)
+GET(ri_no_comb, i, (long)an->speed.ridge_no_comb)
+GET(ri_first, x, an->speed.ridge_first_s)
+GET(ri_last, x, an->speed.ridge_last_s)
+GET(ri_from, x, an->speed.ridge_from_s)
+GET(ri_to, x, an->speed.ridge_to_s)
+GET(ri_duration, x, an->speed.ridge_duration_s)
+GET(ri_ends, s, "straight line at the profile's end slope")
+
+static const field ridge_fields[] = {
+    NUM("frame_revolutions", ri_revs),
+    NUM("frame_s", ri_frame),
+    NUM("hop_s", ri_hop),
+    INT("frames", ri_frames),
+    INT("frames_used", ri_kept),
+    INT("frames_outliers", ri_outliers),
+    INT("frames_no_comb", ri_no_comb),
+    NUM("first_frame_mid_s", ri_first),
+    NUM("last_frame_mid_s", ri_last),
+    NUM("profile_from_s", ri_from),
+    NUM("profile_to_s", ri_to),
+    NUM("duration_s", ri_duration),
+    STR("ends", ri_ends),
+};
+
+static bool
+has_ridge(const at *a)
+{
+    return speed_at(a)->ridge;
+}
+
+static const field speed_fields[] = {
+    STR("source", sp_source),
+    NUM("rpm_mean", sp_mean),
+    NUM("rpm_min", sp_min),
+    NUM("rpm_max", sp_max),
+    NUM("nominal_rpm", sp_nominal),
+    NUM("deviation_rel", sp_dev),
+    NUM("search_rel", sp_search),
+    INT("lines", sp_lines),
+    BOOL("orders_labelled", sp_labelled),
+    STR("reason", sp_reason),
+    {.key = "ridge", .kind = F_OBJ, SUB(ridge_fields), .present = has_ridge},
+};
+
+GET(dn_wavelet, s, gr_denoise_wavelet_name(r->cfg.dcfg.family))
+GET(dn_order, i, r->cfg.dcfg.order)
+GET(dn_threshold, s, r->cfg.dcfg.rule == GR_THRESHOLD_SOFT ? "soft" : "hard")
+GET(dn_rule, s, "universal, sigma = median PSD over fs/4..fs/2 (Welch)")
+GET(dn_segment, i, GR_DENOISE_SEGMENT)
+
+static const field denoise_fields[] = {
+    STR("wavelet", dn_wavelet),         INT("order", dn_order),
+    STR("threshold", dn_threshold),     STR("rule", dn_rule),
+    INT("segment_samples", dn_segment),
+};
+
+/* ---- per channel, per pass, per harmonic and sideband ---- */
+
+/* found: a line above the local noise floor; below it the values are the largest bin of
+ * the window (an upper bound), beyond fs/2 (beyond_nyquist) they are NaN. */
+GET(hf_order, i, harm_at(a)->order)
+GET(hf_nominal, x, harm_at(a)->nominal_hz)
+GET(hf_found, b, harm_at(a)->found &&harm_at(a)->above_floor)
+GET(hf_beyond, b, !harm_at(a)->found)
+GET(hf_rolloff, b, harm_at(a)->found &&harm_at(a)->in_rolloff)
+GET(hf_floor, x, harm_at(a)->found ? harm_at(a)->floor_amp : NAN)
+GET(hf_ratio, x, harm_at(a)->found ? harm_at(a)->detect_ratio : NAN)
+GET(hf_freq, x, harm_at(a)->found ? harm_at(a)->freq_hz : NAN)
+GET(hf_peak, x, harm_at(a)->found ? harm_at(a)->amp_peak : NAN)
+GET(hf_rms, x, harm_at(a)->found ? harm_at(a)->amp_rms : NAN)
+GET(hf_band_rms, x, harm_at(a)->found ? harm_at(a)->amp_band_rms : NAN)
+GET(hf_order_peak, x, harm_at(a)->amp_order_peak)
+GET(hf_lo, x, harm_at(a)->found ? harm_at(a)->band_lo_hz : NAN)
+GET(hf_hi, x, harm_at(a)->found ? harm_at(a)->band_hi_hz : NAN)
+
+GET(sb_order, i, harm_at(a)->sb[a->j].offset)
+GET(sb_found, b, harm_at(a)->sb[a->j].found &&harm_at(a)->sb[a->j].above_floor)
+GET(sb_floor, x, harm_at(a)->sb[a->j].found ? harm_at(a)->sb[a->j].floor_amp : NAN)
+GET(sb_freq, x, harm_at(a)->sb[a->j].found ? harm_at(a)->sb[a->j].freq_hz : NAN)
+GET(sb_peak, x, harm_at(a)->sb[a->j].found ? harm_at(a)->sb[a->j].amp_peak : NAN)
+
+static const field sideband_fields[] = {
+    INT("shaft_order", sb_order), BOOL("found", sb_found),  ACC("noise_floor", sb_floor),
+    NUM("freq_hz", sb_freq),      ACC("amp_peak", sb_peak),
+};
+
+/* The text's harmonics table has the columns of the fields with a label (col). */
+static const field harmonic_fields[] = {
+    {.key = "order", .kind = F_INT, .get = hf_order, .col = "order", .width = -5, .fmt = "%*ld"},
+    NUM("nominal_freq_hz", hf_nominal),
+    BOOL("found", hf_found),
+    BOOL("beyond_nyquist", hf_beyond),
+    BOOL("in_rolloff", hf_rolloff),
+    ACC("noise_floor", hf_floor),
+    NUM("detect_ratio", hf_ratio),
+    {.key = "freq_hz",
+     .kind = F_NUM,
+     .get = hf_freq,
+     .col = "freq [Hz]",
+     .width = 12,
+     .fmt = "%*.3f"},
+    {.key = "amp_peak",
+     .kind = F_NUM,
+     .get = hf_peak,
+     .accel = true,
+     .col = "peak",
+     .width = 14,
+     .fmt = "%*.6g"},
+    {.key = "amp_rms",
+     .kind = F_NUM,
+     .get = hf_rms,
+     .accel = true,
+     .col = "rms",
+     .width = 14,
+     .fmt = "%*.6g"},
+    {.key = "amp_band_rms",
+     .kind = F_NUM,
+     .get = hf_band_rms,
+     .accel = true,
+     .col = "band rms",
+     .width = 14,
+     .fmt = "%*.6g"},
+    ACC("amp_order_peak", hf_order_peak),
+    NUM("band_lo_hz", hf_lo),
+    NUM("band_hi_hz", hf_hi),
+    {.key = "sidebands", .kind = F_ARR, SUB(sideband_fields), .each = EACH_SIDEBAND},
+};
+
+GET(pf_rms, x, a->pass ? an->rms_den[a->c] : an->rms_raw[a->c])
+GET(pf_ref, i, pass_at(a)->reference_order)
+GET(pf_ratio, x, pass_at(a)->speed_ratio)
+GET(pf_band, x, pass_at(a)->band_hz)
+GET(pf_band_rms, x, pass_at(a)->band_rms)
+GET(pf_share, x, pass_at(a)->share_1x_2x)
+GET(pf_dominant, s, dominant_name(pass_at(a)->dominant))
+
+/* One pass (raw, or denoised) of a channel. */
+static const field pass_fields[] = {
+    ACC("rms", pf_rms),
+    {.key = "harmonics", .kind = F_ARR, SUB(harmonic_fields), .each = EACH_HARMONIC},
+    INT("speed_reference_order", pf_ref),
+    NUM("speed_ratio", pf_ratio),
+    NUM("band_hz", pf_band),
+    ACC("band_rms", pf_band_rms),
+    NUM("share_1x_2x", pf_share),
+    STR("dominant", pf_dominant),
+};
+
+GET(dd_sigma, x, an->sigma[a->c])
+
+static const field denoised_fields[] = {
+    ACC("noise_sigma", dd_sigma),
+    {.kind = F_INLINE, SUB(pass_fields)},
+};
+
+GET(ts_teeth, i, tsa_at(a)->teeth)
+GET(ts_shaft, x, tsa_at(a)->shaft_hz)
+GET(ts_points, i, (long)tsa_at(a)->points)
+GET(ts_revs, i, (long)tsa_at(a)->revolutions)
+GET(ts_max_order, i, tsa_at(a)->max_order)
+GET(ts_fm0, x, tsa_at(a)->ind.fm0)
+GET(ts_fm4, x, tsa_at(a)->ind.fm4)
+GET(ts_na4, x, tsa_at(a)->ind.na4)
+GET(ts_m6a, x, tsa_at(a)->ind.m6a)
+GET(ts_m8a, x, tsa_at(a)->ind.m8a)
+GET(ts_er, x, tsa_at(a)->ind.er)
+GET(ts_slf, x, tsa_at(a)->ind.slf)
+
+/* A condition indicator: its JSON key and its label in the text's TSA line. */
+#define IND(K, L, G)                                                                               \
+    {                                                                                              \
+        .key = K, .kind = F_NUM, .get = G, .col = L, .fmt = "%.4g"                                 \
+    }
+
+static const field shaft_fields[] = {
+    INT("teeth", ts_teeth),      NUM("shaft_freq_hz", ts_shaft), INT("points_per_rev", ts_points),
+    INT("revolutions", ts_revs), INT("max_order", ts_max_order), IND("fm0", "FM0", ts_fm0),
+    IND("fm4", "FM4", ts_fm4),   IND("na4", "NA4", ts_na4),      IND("m6a", "M6A", ts_m6a),
+    IND("m8a", "M8A", ts_m8a),   IND("er", "ER", ts_er),         IND("slf", "SLF", ts_slf),
+};
+
+static bool
+tsa_done(const at *a)
+{
+    return tsa_at(a)->done;
+}
+
+static const field tsa_fields[] = {
+    {.key = "pinion", .kind = F_OBJ, SUB(shaft_fields), .present = tsa_done, .set = SET_PINION},
+    {.key = "wheel", .kind = F_OBJ, SUB(shaft_fields), .present = tsa_done, .set = SET_WHEEL},
+};
+
+GET(os_points, i, (long)an->order_points_per_rev)
+GET(os_revs, i, (long)an->order_revs_per_block)
+GET(os_per_line, x, 1.0 / (double)an->order_revs_per_block)
+GET(os_averages, i, (long)an->order_averages)
+GET(os_shaft, s, rec->tacho_shaft ? "wheel" : "pinion")
+
+static const field order_spectrum_fields[] = {
+    INT("points_per_rev", os_points),
+    INT("revolutions_per_block", os_revs),
+    NUM("orders_per_line", os_per_line),
+    INT("averages", os_averages),
+    STR("shaft", os_shaft),
+};
+
+GET(cf_name, s, ch_at(a)->name)
+GET(cf_index, i, ch_at(a)->index)
+GET(cf_location, s, ch_at(a)->location)
+GET(cf_direction, s, ch_at(a)->direction)
+GET(cf_unit, s, gr_recording_accel_unit_name(ch_at(a)->unit))
+GET(cf_quantity, s, gr_recording_unit_is_velocity(ch_at(a)->unit) ? "velocity" : "acceleration")
+GET(cf_clipped, i, (long)an->clipped[a->c])
+
+static bool
+tsa_on(const at *a)
+{
+    return a->r->cfg.tsa;
+}
+static bool
+order_spectrum_on(const at *a)
+{
+    return a->r->a->order_spectrum;
+}
+static bool
+denoise_on(const at *a)
+{
+    return a->r->cfg.denoise;
+}
+static bool
+has_gear(const at *a)
+{
+    return a->r->rec->gear[0];
+}
+
+static const field channel_fields[] = {
+    STR("name", cf_name),
+    INT("channel", cf_index),
+    STR("location", cf_location),
+    STR("direction", cf_direction),
+    STR("unit", cf_unit),
+    STR("amp_unit", cf_unit),
+    STR("quantity", cf_quantity),
+    NUM("mesh_freq_hz", rf_mesh),
+    INT("clipped_samples", cf_clipped),
+    {.key = "tsa", .kind = F_OBJ, SUB(tsa_fields), .when = tsa_on},
+    {.key = "order_spectrum", .kind = F_OBJ, SUB(order_spectrum_fields), .when = order_spectrum_on},
+    {.kind = F_INLINE, SUB(pass_fields)},
+    {.key = "denoised",
+     .kind = F_OBJ,
+     SUB(denoised_fields),
+     .when = denoise_on,
+     .set = SET_DENOISED},
+};
+
+GET(wf_warning, s, an->warnings[a->j])
+
+static const field warning_fields[] = {{.kind = F_STR, .get = wf_warning}};
+
+/* The document: the recording, the analysis, the speed, then per channel. */
+static const field root_fields[] = {
+    STR("recording", rf_sidecar),
+    STR("file", rf_path),
+    STR("format", rf_format),
+    STR("provenance", rf_prov),
+    STR("source", rf_source),
+    NUM("file_fs_hz", rf_file_fs),
+    INT("file_frames", rf_frames),
+    NUM("duration_s", rf_duration),
+    NUM("fs_hz", rf_fs),
+    INT("nfft", rf_nfft),
+    INT("lines", rf_lines),
+    NUM("df_hz", rf_df),
+    INT("averages", rf_averages),
+    NUM("overlap", rf_overlap),
+    NUM("noise_dof", rf_dof),
+    NUM("false_alarm_per_line", rf_alpha),
+    STR("window", rf_window),
+    STR("averaging", rf_averaging),
+    BOOL("resampled", rf_resampled),
+    INT("pinion_teeth", rf_teeth),
+    NUM("speed_rpm", rf_rpm),
+    NUM("mesh_freq_hz", rf_mesh),
+    NUM("shaft_freq_hz", rf_shaft),
+    {.key = "speed", .kind = F_OBJ, SUB(speed_fields)},
+    {.key = "gear", .kind = F_STR, .get = rf_gear, .when = has_gear},
+    {.key = "condition", .kind = F_STR, .get = rf_condition, .when = has_gear},
+    {.key = "denoise", .kind = F_OBJ, SUB(denoise_fields), .when = denoise_on},
+    {.key = "channels", .kind = F_ARR, SUB(channel_fields), .each = EACH_CHANNEL},
+    {.key = "warnings", .kind = F_ARR, SUB(warning_fields), .each = EACH_WARNING},
+};
+
+/* The value of the field key of table t at a. A key not in t is a mistake in this file,
+ * which every run of the text or the summary meets: abort rather than print a wrong
+ * value. */
+static val
+field_val(const field *t, size_t n, const char *key, const at *a)
+{
+    for (size_t i = 0; i < n; i++)
+        if (t[i].key && t[i].get && strcmp(t[i].key, key) == 0)
+            return t[i].get(a);
+    abort();
+}
+
+#define VAL(t, key, a) field_val(t, NF(t), key, a)
+
 /* ---- JSON ---- */
 
 /* Every acceleration twice for one release: in m/s^2 under its `_m_s2` key, and under the old
@@ -91,183 +556,72 @@ add_accel(gr_json *o, const char *key, gr_accel_unit u, double v)
 }
 
 static void
-harmonics_json(gr_json *o, const gr_harmonics *h, double rms, gr_accel_unit u)
+scalar_json(gr_json *o, const field *e, const at *a)
 {
-    add_accel(o, "rms", u, rms);
-    gr_json *arr = gr_json_add_array(o, "harmonics");
-    for (size_t k = 0; k < h->n; k++) {
-        const gr_harmonic *g = &h->h[k];
-        gr_json *e = gr_json_add_object(arr, NULL);
-        gr_json_add_int(e, "order", g->order);
-        gr_json_add_number(e, "nominal_freq_hz", g->nominal_hz);
-        /* found: a line above the local noise floor; below it the values are the largest
-         * bin of the window (an upper bound), beyond fs/2 they are null. */
-        gr_json_add_bool(e, "found", g->found && g->above_floor);
-        gr_json_add_bool(e, "beyond_nyquist", !g->found);
-        gr_json_add_bool(e, "in_rolloff", g->found && g->in_rolloff);
-        add_accel(e, "noise_floor", u, g->found ? g->floor_amp : NAN);
-        gr_json_add_number(e, "detect_ratio", g->found ? g->detect_ratio : NAN);
-        gr_json_add_number(e, "freq_hz", g->found ? g->freq_hz : NAN);
-        add_accel(e, "amp_peak", u, g->found ? g->amp_peak : NAN);
-        add_accel(e, "amp_rms", u, g->found ? g->amp_rms : NAN);
-        add_accel(e, "amp_band_rms", u, g->found ? g->amp_band_rms : NAN);
-        add_accel(e, "amp_order_peak", u, g->amp_order_peak);
-        gr_json_add_number(e, "band_lo_hz", g->found ? g->band_lo_hz : NAN);
-        gr_json_add_number(e, "band_hi_hz", g->found ? g->band_hi_hz : NAN);
-        gr_json *sb = gr_json_add_array(e, "sidebands");
-        for (size_t j = 0; j < g->nsb; j++) {
-            gr_json *s = gr_json_add_object(sb, NULL);
-            gr_json_add_int(s, "shaft_order", g->sb[j].offset);
-            gr_json_add_bool(s, "found", g->sb[j].found && g->sb[j].above_floor);
-            add_accel(s, "noise_floor", u, g->sb[j].found ? g->sb[j].floor_amp : NAN);
-            gr_json_add_number(s, "freq_hz", g->sb[j].found ? g->sb[j].freq_hz : NAN);
-            add_accel(s, "amp_peak", u, g->sb[j].found ? g->sb[j].amp_peak : NAN);
-        }
+    val v = e->get(a);
+    switch (e->kind) {
+    case F_NUM:
+        if (e->accel)
+            add_accel(o, e->key, ch_at(a)->unit, v.x);
+        else
+            gr_json_add_number(o, e->key, v.x);
+        break;
+    case F_INT: gr_json_add_int(o, e->key, v.i); break;
+    case F_STR: gr_json_add_string(o, e->key, v.s); break;
+    case F_BOOL: gr_json_add_bool(o, e->key, v.b); break;
+    default: break;
     }
-    gr_json_add_int(o, "speed_reference_order", h->reference_order);
-    gr_json_add_number(o, "speed_ratio", h->speed_ratio);
-    gr_json_add_number(o, "band_hz", h->band_hz);
-    add_accel(o, "band_rms", u, h->band_rms);
-    gr_json_add_number(o, "share_1x_2x", h->share_1x_2x);
-    gr_json_add_string(o, "dominant", dominant_name(h->dominant));
+}
+
+static size_t
+items(field_each each, const at *a)
+{
+    switch (each) {
+    case EACH_CHANNEL: return a->r->rec->nch;
+    case EACH_HARMONIC: return pass_at(a)->n;
+    case EACH_SIDEBAND: return harm_at(a)->nsb;
+    case EACH_WARNING: return a->r->a->nwarnings;
+    }
+    return 0;
+}
+
+static void fields_json(gr_json *o, const field *t, size_t n, at a);
+
+static void
+array_json(gr_json *arr, const field *e, const at *a)
+{
+    for (size_t i = 0, n = items(e->each, a); i < n; i++) {
+        at b = *a;
+        *(e->each == EACH_CHANNEL ? &b.c : e->each == EACH_HARMONIC ? &b.k : &b.j) = i;
+        if (e->nsub == 1 && !e->sub[0].key) /* an array of values */
+            scalar_json(arr, &e->sub[0], &b);
+        else
+            fields_json(gr_json_add_object(arr, NULL), e->sub, e->nsub, b);
+    }
 }
 
 static void
-tsa_json(gr_json *o, const gr_shaft_tsa *t)
+fields_json(gr_json *o, const field *t, size_t n, at a)
 {
-    static const char *names[2] = {"pinion", "wheel"};
-    for (int k = 0; k < 2; k++) {
-        if (!t[k].done) {
-            gr_json_add_null(o, names[k]);
+    for (size_t i = 0; i < n; i++) {
+        const field *e = &t[i];
+        at b = a;
+        if (e->set == SET_DENOISED)
+            b.pass = 1;
+        else if (e->set != SET_NONE)
+            b.shaft = e->set == SET_WHEEL;
+        if (e->when && !e->when(&b))
             continue;
-        }
-        gr_json *s = gr_json_add_object(o, names[k]);
-        gr_json_add_int(s, "teeth", t[k].teeth);
-        gr_json_add_number(s, "shaft_freq_hz", t[k].shaft_hz);
-        gr_json_add_int(s, "points_per_rev", (long)t[k].points);
-        gr_json_add_int(s, "revolutions", (long)t[k].revolutions);
-        gr_json_add_int(s, "max_order", t[k].max_order);
-        gr_json_add_number(s, "fm0", t[k].ind.fm0);
-        gr_json_add_number(s, "fm4", t[k].ind.fm4);
-        gr_json_add_number(s, "na4", t[k].ind.na4);
-        gr_json_add_number(s, "m6a", t[k].ind.m6a);
-        gr_json_add_number(s, "m8a", t[k].ind.m8a);
-        gr_json_add_number(s, "er", t[k].ind.er);
-        gr_json_add_number(s, "slf", t[k].ind.slf);
-    }
-}
-
-/* The ridge's bookkeeping (speed.h), null when no ridge was followed: its frames, how many
- * were kept and why the others were not, and what the profile is at the recording's ends
- * (the kept frames' middle times first_s..last_s, continued as straight lines over
- * from_s..first_s and last_s..to_s; from_s and to_s null when no profile came of it). */
-static void
-ridge_json(gr_json *sj, const gr_speed_info *sp)
-{
-    if (!sp->ridge) {
-        gr_json_add_null(sj, "ridge");
-        return;
-    }
-    gr_json *o = gr_json_add_object(sj, "ridge");
-    gr_json_add_number(o, "frame_revolutions", sp->ridge_frame_revs);
-    gr_json_add_number(o, "frame_s", sp->ridge_frame_s);
-    gr_json_add_number(o, "hop_s", sp->ridge_hop_s);
-    gr_json_add_int(o, "frames", (long)sp->ridge_frames);
-    gr_json_add_int(o, "frames_used", (long)sp->ridge_kept);
-    gr_json_add_int(o, "frames_outliers", (long)sp->ridge_outliers);
-    gr_json_add_int(o, "frames_no_comb", (long)sp->ridge_no_comb);
-    gr_json_add_number(o, "first_frame_mid_s", sp->ridge_first_s);
-    gr_json_add_number(o, "last_frame_mid_s", sp->ridge_last_s);
-    gr_json_add_number(o, "profile_from_s", sp->ridge_from_s);
-    gr_json_add_number(o, "profile_to_s", sp->ridge_to_s);
-    gr_json_add_number(o, "duration_s", sp->ridge_duration_s);
-    gr_json_add_string(o, "ends", "straight line at the profile's end slope");
-}
-
-/* The recording, the analysis parameters and the speed: the document's first keys. */
-static void
-recording_json(gr_json *root, const gr_analyze_out *r)
-{
-    const gr_recording *rec = r->rec;
-    gr_json_add_string(root, "recording", rec->sidecar);
-    gr_json_add_string(root, "file", rec->path);
-    gr_json_add_string(root, "format", rec->format);
-    gr_json_add_string(root, "provenance", gr_recording_provenance_name(rec->provenance));
-    gr_json_add_string(root, "source", rec->source);
-    gr_json_add_number(root, "file_fs_hz", rec->fs_hz);
-    gr_json_add_int(root, "file_frames", (long)rec->frames);
-    gr_json_add_number(root, "duration_s", (double)rec->frames / rec->fs_hz);
-    gr_json_add_number(root, "fs_hz", r->a->fs_hz);
-    gr_json_add_int(root, "nfft", (long)r->a->nfft);
-    gr_json_add_int(root, "lines", (long)r->a->lines);
-    gr_json_add_number(root, "df_hz", r->a->df_hz);
-    gr_json_add_int(root, "averages", (long)r->a->averages);
-    gr_json_add_number(root, "overlap", r->a->overlap);
-    gr_json_add_number(root, "noise_dof", r->a->dof);
-    gr_json_add_number(root, "false_alarm_per_line", GR_DETECT_ALPHA);
-    gr_json_add_string(root, "window", "hann");
-    gr_json_add_string(root, "averaging", "linear");
-    gr_json_add_bool(root, "resampled", r->a->resampled);
-    gr_json_add_int(root, "pinion_teeth", r->teeth);
-    gr_json_add_number(root, "speed_rpm", r->rpm);
-    gr_json_add_number(root, "mesh_freq_hz", r->mesh_hz);
-    gr_json_add_number(root, "shaft_freq_hz", r->shaft_hz);
-    const gr_speed_info *sp = &r->a->speed;
-    gr_json *sj = gr_json_add_object(root, "speed");
-    gr_json_add_string(sj, "source", speed_source(sp->source));
-    gr_json_add_number(sj, "rpm_mean", sp->rpm_mean);
-    gr_json_add_number(sj, "rpm_min", sp->rpm_min);
-    gr_json_add_number(sj, "rpm_max", sp->rpm_max);
-    gr_json_add_number(sj, "nominal_rpm", sp->nominal_rpm);
-    gr_json_add_number(sj, "deviation_rel", sp->deviation_rel);
-    gr_json_add_number(sj, "search_rel", sp->search);
-    gr_json_add_int(sj, "lines", sp->lines);
-    gr_json_add_bool(sj, "orders_labelled", sp->labelled);
-    gr_json_add_string(sj, "reason", sp->labelled ? NULL : sp->reason);
-    ridge_json(sj, sp);
-    if (rec->gear[0]) {
-        gr_json_add_string(root, "gear", rec->gear);
-        gr_json_add_string(root, "condition", rec->condition);
-    }
-    if (r->cfg.denoise) {
-        gr_json *d = gr_json_add_object(root, "denoise");
-        gr_json_add_string(d, "wavelet", gr_denoise_wavelet_name(r->cfg.dcfg.family));
-        gr_json_add_int(d, "order", r->cfg.dcfg.order);
-        gr_json_add_string(d, "threshold", r->cfg.dcfg.rule == GR_THRESHOLD_SOFT ? "soft" : "hard");
-        gr_json_add_string(d, "rule", "universal, sigma = median PSD over fs/4..fs/2 (Welch)");
-        gr_json_add_int(d, "segment_samples", GR_DENOISE_SEGMENT);
-    }
-}
-
-static void
-channel_json(gr_json *o, const gr_analyze_out *r, size_t c)
-{
-    const gr_channel_desc *d = &r->rec->ch[c];
-    gr_json_add_string(o, "name", d->name);
-    gr_json_add_int(o, "channel", d->index);
-    gr_json_add_string(o, "location", d->location);
-    gr_json_add_string(o, "direction", d->direction);
-    gr_json_add_string(o, "unit", gr_recording_accel_unit_name(d->unit));
-    gr_json_add_string(o, "amp_unit", gr_recording_accel_unit_name(d->unit));
-    gr_json_add_string(o, "quantity",
-                       gr_recording_unit_is_velocity(d->unit) ? "velocity" : "acceleration");
-    gr_json_add_number(o, "mesh_freq_hz", r->mesh_hz);
-    gr_json_add_int(o, "clipped_samples", (long)r->a->clipped[c]);
-    if (r->cfg.tsa)
-        tsa_json(gr_json_add_object(o, "tsa"), r->a->tsa[c]);
-    if (r->a->order_spectrum) {
-        gr_json *os = gr_json_add_object(o, "order_spectrum");
-        gr_json_add_int(os, "points_per_rev", (long)r->a->order_points_per_rev);
-        gr_json_add_int(os, "revolutions_per_block", (long)r->a->order_revs_per_block);
-        gr_json_add_number(os, "orders_per_line", 1.0 / (double)r->a->order_revs_per_block);
-        gr_json_add_int(os, "averages", (long)r->a->order_averages);
-        gr_json_add_string(os, "shaft", r->rec->tacho_shaft ? "wheel" : "pinion");
-    }
-    harmonics_json(o, &r->a->raw[c], r->a->rms_raw[c], d->unit);
-    if (r->cfg.denoise) {
-        gr_json *dn = gr_json_add_object(o, "denoised");
-        add_accel(dn, "noise_sigma", d->unit, r->a->sigma[c]);
-        harmonics_json(dn, &r->a->den[c], r->a->rms_den[c], d->unit);
+        if (e->kind == F_OBJ && e->present && !e->present(&b))
+            gr_json_add_null(o, e->key);
+        else if (e->kind == F_OBJ)
+            fields_json(gr_json_add_object(o, e->key), e->sub, e->nsub, b);
+        else if (e->kind == F_INLINE)
+            fields_json(o, e->sub, e->nsub, b);
+        else if (e->kind == F_ARR)
+            array_json(gr_json_add_array(o, e->key), e, &b);
+        else
+            scalar_json(o, e, &b);
     }
 }
 
@@ -275,15 +629,8 @@ gr_json *
 gr_analyze_out_json(const gr_analyze_out *r)
 {
     gr_json *root = gr_json_object();
-    if (!root)
-        return NULL;
-    recording_json(root, r);
-    gr_json *chs = gr_json_add_array(root, "channels");
-    for (size_t c = 0; c < r->rec->nch; c++)
-        channel_json(gr_json_add_object(chs, NULL), r, c);
-    gr_json *wa = gr_json_add_array(root, "warnings");
-    for (size_t i = 0; i < r->a->nwarnings; i++)
-        gr_json_add_string(wa, NULL, r->a->warnings[i]);
+    if (root)
+        fields_json(root, root_fields, NF(root_fields), (at){.r = r});
     return root;
 }
 
@@ -300,102 +647,158 @@ gr_analyze_out_write_json(const gr_analyze_out *r, FILE *f)
 
 /* ---- text ---- */
 
-/* One pass (raw, or denoised) of channel c: its RMS, the harmonics table, share, dominance. */
+/* The harmonics table of one pass: the columns of harmonic_fields with a label; beyond
+ * fs/2 the first value column says so and the others are "-". */
 static void
-pass_text(FILE *f, const gr_analyze_out *r, size_t c, int pass)
+harmonic_rows(FILE *f, const at *a)
 {
-    const gr_recording *rec = r->rec;
-    const char *u = gr_recording_accel_unit_name(rec->ch[c].unit);
-    const gr_harmonics *h = pass ? &r->a->den[c] : &r->a->raw[c];
-    fprintf(f, "%s (%s, %s)%s: RMS %.5g %s, 0-%g Hz RMS %.5g %s\n", rec->ch[c].name,
-            rec->ch[c].location, rec->ch[c].direction, pass ? " denoised" : "",
-            pass ? r->a->rms_den[c] : r->a->rms_raw[c], u, h->band_hz, h->band_rms, u);
-    fprintf(f, "  %-5s %12s %14s %14s %14s\n", "order", "freq [Hz]", "peak", "rms", "band rms");
-    for (size_t k = 0; k < h->n; k++) {
-        const gr_harmonic *g = &h->h[k];
-        if (g->found)
-            fprintf(f, "  %-5d %12.3f %14.6g %14.6g %14.6g%s%s\n", g->order, g->freq_hz,
-                    g->amp_peak, g->amp_rms, g->amp_band_rms,
-                    g->above_floor         ? ""
-                    : r->a->speed.labelled ? "  not above the noise floor"
-                                           : "  not labelled",
-                    g->in_rolloff ? "  (in the anti-alias roll-off, above fs/2.56)" : "");
-        else
-            fprintf(f, "  %-5d %12s %14s %14s %14s\n", g->order, "beyond fs/2", "-", "-", "-");
+    fprintf(f, " ");
+    for (size_t i = 0; i < NF(harmonic_fields); i++)
+        if (harmonic_fields[i].col)
+            fprintf(f, " %*s", harmonic_fields[i].width, harmonic_fields[i].col);
+    fprintf(f, "\n");
+    bool labelled = VAL(speed_fields, "orders_labelled", a).b;
+    for (at b = *a; b.k < pass_at(a)->n; b.k++) {
+        bool beyond = VAL(harmonic_fields, "beyond_nyquist", &b).b, first = true;
+        fprintf(f, " ");
+        for (size_t i = 0; i < NF(harmonic_fields); i++) {
+            const field *e = &harmonic_fields[i];
+            if (!e->col)
+                continue;
+            fputc(' ', f);
+            if (e->kind == F_INT)
+                fprintf(f, e->fmt, e->width, e->get(&b).i);
+            else if (beyond)
+                fprintf(f, "%*s", e->width, first ? "beyond fs/2" : "-");
+            else
+                fprintf(f, e->fmt, e->width, e->get(&b).x);
+            first = first && e->kind == F_INT;
+        }
+        if (!beyond)
+            fprintf(f, "%s%s",
+                    VAL(harmonic_fields, "found", &b).b ? ""
+                    : labelled                          ? "  not above the noise floor"
+                                                        : "  not labelled",
+                    VAL(harmonic_fields, "in_rolloff", &b).b
+                        ? "  (in the anti-alias roll-off, above fs/2.56)"
+                        : "");
+        fprintf(f, "\n");
     }
+}
+
+/* One pass (raw, or denoised) of channel a->c: its RMS, the harmonics table, share,
+ * dominance and, for the raw pass, the peaks of the order spectrum. */
+static void
+pass_text(FILE *f, const at *a)
+{
+    const char *u = VAL(channel_fields, "unit", a).s;
+    double band_hz = VAL(pass_fields, "band_hz", a).x, band_rms = VAL(pass_fields, "band_rms", a).x;
+    fprintf(f, "%s (%s, %s)%s: RMS %.5g %s, 0-%g Hz RMS %.5g %s\n",
+            VAL(channel_fields, "name", a).s, VAL(channel_fields, "location", a).s,
+            VAL(channel_fields, "direction", a).s, a->pass ? " denoised" : "",
+            VAL(pass_fields, "rms", a).x, u, band_hz, band_rms, u);
+    harmonic_rows(f, a);
     /* Never "nan": a share or a verdict that cannot be had is said in words. */
-    if (isfinite(h->share_1x_2x))
-        fprintf(f, "  1x+2x share of the 0-%g Hz energy %.3f", h->band_hz, h->share_1x_2x);
+    double share = VAL(pass_fields, "share_1x_2x", a).x;
+    if (isfinite(share))
+        fprintf(f, "  1x+2x share of the 0-%g Hz energy %.3f", band_hz, share);
     else
-        fprintf(f, "  1x+2x share of the 0-%g Hz energy: none (%s)", h->band_hz,
-                h->band_rms > 0 ? "1x and 2x outside the band" : "no energy in the band");
-    fprintf(f, "; dominant %s\n",
-            h->dominant ? dominant_name(h->dominant) : "unknown (no line above the noise floor)");
-    if (!pass && r->a->order_spectrum) {
-        fprintf(f, "  peak from the order spectrum (%s):", speed_source(r->a->speed.source));
-        for (size_t k = 0; k < h->n; k++)
-            fprintf(f, " %dx %.6g", h->h[k].order, h->h[k].amp_order_peak);
+        fprintf(f, "  1x+2x share of the 0-%g Hz energy: none (%s)", band_hz,
+                band_rms > 0 ? "1x and 2x outside the band" : "no energy in the band");
+    const char *dominant = VAL(pass_fields, "dominant", a).s;
+    fprintf(f, "; dominant %s\n", dominant ? dominant : "unknown (no line above the noise floor)");
+    if (!a->pass && order_spectrum_on(a)) {
+        fprintf(f, "  peak from the order spectrum (%s):", VAL(speed_fields, "source", a).s);
+        for (at b = *a; b.k < pass_at(a)->n; b.k++)
+            fprintf(f, " %ldx %.6g", VAL(harmonic_fields, "order", &b).i,
+                    VAL(harmonic_fields, "amp_order_peak", &b).x);
+        fprintf(f, "\n");
+    }
+}
+
+/* The TSA line of each shaft averaged: its teeth, revolutions and the indicators of
+ * shaft_fields that have a label. */
+static void
+tsa_text(FILE *f, const at *a)
+{
+    for (at b = *a; b.shaft < 2; b.shaft++) {
+        if (!tsa_done(&b))
+            continue;
+        fprintf(f, "  TSA %s (%ld teeth, %ld revolutions):", b.shaft ? "wheel" : "pinion",
+                VAL(shaft_fields, "teeth", &b).i, VAL(shaft_fields, "revolutions", &b).i);
+        const char *sep = " ";
+        for (size_t i = 0; i < NF(shaft_fields); i++) {
+            if (!shaft_fields[i].col)
+                continue;
+            fprintf(f, "%s%s ", sep, shaft_fields[i].col);
+            fprintf(f, shaft_fields[i].fmt, shaft_fields[i].get(&b).x);
+            sep = ", ";
+        }
         fprintf(f, "\n");
     }
 }
 
 /* The ridge's frames and what the profile is at the ends, in words. */
 static void
-ridge_text(FILE *f, const gr_speed_info *sp)
+ridge_text(FILE *f, const at *a)
 {
+#define R(key) VAL(ridge_fields, key, a)
     fprintf(f,
-            "ridge: frames of %.3g revolutions (%.4g s, every %.4g s): %zu of %zu used, %zu "
-            "dropped as outliers, %zu without a consistent comb\n",
-            sp->ridge_frame_revs, sp->ridge_frame_s, sp->ridge_hop_s, sp->ridge_kept,
-            sp->ridge_frames, sp->ridge_outliers, sp->ridge_no_comb);
-    if (isfinite(sp->ridge_from_s))
+            "ridge: frames of %.3g revolutions (%.4g s, every %.4g s): %ld of %ld used, %ld "
+            "dropped as outliers, %ld without a consistent comb\n",
+            R("frame_revolutions").x, R("frame_s").x, R("hop_s").x, R("frames_used").i,
+            R("frames").i, R("frames_outliers").i, R("frames_no_comb").i);
+    double from = R("profile_from_s").x, to = R("profile_to_s").x;
+    double first = R("first_frame_mid_s").x, last = R("last_frame_mid_s").x;
+    if (isfinite(from))
         fprintf(f,
                 "ridge: profile %.4g-%.4g s of %.4g s, frames' middles %.4g-%.4g s, continued "
                 "as straight lines at the end slopes over %.4g s and %.4g s\n\n",
-                sp->ridge_from_s, sp->ridge_to_s, sp->ridge_duration_s, sp->ridge_first_s,
-                sp->ridge_last_s, sp->ridge_first_s - sp->ridge_from_s,
-                sp->ridge_to_s - sp->ridge_last_s);
+                from, to, R("duration_s").x, first, last, first - from, to - last);
     else
         fprintf(f, "ridge: no profile\n\n");
+#undef R
+}
+
+/* The recording, analysis, mesh and speed lines. */
+static void
+head_text(FILE *f, const at *a)
+{
+#define F(key) VAL(root_fields, key, a)
+    fprintf(f, "%s: %s, %s, %ld frames at %g Hz (%.1f s)\n", F("recording").s, F("format").s,
+            F("provenance").s, F("file_frames").i, F("file_fs_hz").x, F("duration_s").x);
+    fprintf(f, "analysis: %g Hz%s, N %ld, %ld lines of %g Hz, Hann, %ld averages (%g %% overlap)\n",
+            F("fs_hz").x, F("resampled").b ? " (resampled)" : "", F("nfft").i, F("lines").i,
+            F("df_hz").x, F("averages").i, 100 * F("overlap").x);
+    fprintf(f, "mesh: %ld teeth at %g rpm, f_mesh %.4f Hz, f_shaft %.4f Hz\n", F("pinion_teeth").i,
+            F("speed_rpm").x, F("mesh_freq_hz").x, F("shaft_freq_hz").x);
+    if (!VAL(speed_fields, "orders_labelled", a).b)
+        fprintf(f, "speed: orders not labelled (%s)\n\n", VAL(speed_fields, "reason", a).s);
+    else
+        fprintf(f, "speed: %.2f rpm (%s, %+.2f %% from the sidecar's), f_mesh %.4f Hz\n\n",
+                VAL(speed_fields, "rpm_mean", a).x, VAL(speed_fields, "source", a).s,
+                100 * VAL(speed_fields, "deviation_rel", a).x,
+                gr_rpm_to_mesh_hz((int)F("pinion_teeth").i, VAL(speed_fields, "rpm_mean", a).x));
+#undef F
 }
 
 void
 gr_analyze_out_text(const gr_analyze_out *r, FILE *f)
 {
-    const gr_recording *rec = r->rec;
-    fprintf(f, "%s: %s, %s, %lld frames at %g Hz (%.1f s)\n", rec->sidecar, rec->format,
-            gr_recording_provenance_name(rec->provenance), rec->frames, rec->fs_hz,
-            (double)rec->frames / rec->fs_hz);
-    fprintf(f, "analysis: %g Hz%s, N %zu, %zu lines of %g Hz, Hann, %zu averages (%g %% overlap)\n",
-            r->a->fs_hz, r->a->resampled ? " (resampled)" : "", r->a->nfft, r->a->lines,
-            r->a->df_hz, r->a->averages, 100 * r->a->overlap);
-    fprintf(f, "mesh: %d teeth at %g rpm, f_mesh %.4f Hz, f_shaft %.4f Hz\n", r->teeth, r->rpm,
-            r->mesh_hz, r->shaft_hz);
-    const gr_speed_info *sp = &r->a->speed;
-    if (!sp->labelled)
-        fprintf(f, "speed: orders not labelled (%s)\n\n", sp->reason);
-    else
-        fprintf(f, "speed: %.2f rpm (%s, %+.2f %% from the sidecar's), f_mesh %.4f Hz\n\n",
-                sp->rpm_mean, speed_source(sp->source), 100 * sp->deviation_rel,
-                gr_rpm_to_mesh_hz(r->teeth, sp->rpm_mean));
-    if (sp->ridge)
-        ridge_text(f, sp);
-    for (size_t c = 0; c < rec->nch; c++) {
-        for (int pass = 0; pass < (r->cfg.denoise ? 2 : 1); pass++)
-            pass_text(f, r, c, pass);
-        for (int k = 0; r->cfg.tsa && k < 2; k++) {
-            const gr_shaft_tsa *t = &r->a->tsa[c][k];
-            if (t->done)
-                fprintf(f,
-                        "  TSA %s (%d teeth, %zu revolutions): FM0 %.4g, FM4 %.4g, NA4 %.4g, "
-                        "M6A %.4g, M8A %.4g, ER %.4g, SLF %.4g\n",
-                        k ? "wheel" : "pinion", t->teeth, t->revolutions, t->ind.fm0, t->ind.fm4,
-                        t->ind.na4, t->ind.m6a, t->ind.m8a, t->ind.er, t->ind.slf);
-        }
+    at a = {.r = r};
+    head_text(f, &a);
+    if (has_ridge(&a))
+        ridge_text(f, &a);
+    for (a.c = 0; a.c < r->rec->nch; a.c++) {
+        for (a.pass = 0; a.pass < (denoise_on(&a) ? 2 : 1); a.pass++)
+            pass_text(f, &a);
+        a.pass = 0;
+        if (tsa_on(&a))
+            tsa_text(f, &a);
     }
-    for (size_t i = 0; i < r->a->nwarnings; i++) {
+    for (a.j = 0; a.j < items(EACH_WARNING, &a); a.j++) {
         fputs("warning: ", f);
-        gr_error_fputs_escaped(r->a->warnings[i], f);
+        gr_error_fputs_escaped(warning_fields[0].get(&a).s, f);
         fputc('\n', f);
     }
 }
@@ -495,223 +898,127 @@ typedef struct {
     size_t c;
 } row;
 
-/* A cell's text: NULL for an empty cell, else text (in buf or elsewhere). */
-typedef const char *(*cell_fn)(const row *w, char *buf, size_t n);
-
-static const gr_channel_desc *
-ch_of(const row *w)
-{
-    return &w->r->rec->ch[w->c];
-}
+/* A column of the summary: a field of the tables above (table, key; the harmonic of mesh
+ * order `order` for harmonic_fields) printed with fmt, or a cell of the row's own (the
+ * recording as given, status, error). An acceleration's field (accel) is in SI, in the
+ * column pair of its quantity: `_m_s2` holds accelerations only, `_m_s` velocities only
+ * (in m/s), the other stays empty. A NaN or NULL value is an empty cell, or `none`. */
+typedef struct {
+    const char *name;
+    bool quoted; /* in double quotes (paths and messages hold commas and quotes) */
+    const field *table;
+    size_t ntable;
+    const char *key;
+    int order;    /* harmonic_fields: the mesh order, 1 or 2 */
+    int velocity; /* an acceleration's field: 0 the m/s^2 columns, 1 the m/s ones */
+    const char *fmt, *none;
+    const char *(*own)(const row *w);
+} column;
 
 static const char *
-cell_recording(const row *w, char *buf, size_t n)
+own_recording(const row *w)
 {
-    (void)buf, (void)n;
     return w->sidecar;
 }
-
 static const char *
-cell_file(const row *w, char *buf, size_t n)
+own_status(const row *w)
 {
-    (void)buf, (void)n;
-    return w->r ? w->r->rec->path : NULL;
-}
-
-static const char *
-cell_format(const row *w, char *buf, size_t n)
-{
-    (void)buf, (void)n;
-    return w->r ? w->r->rec->format : NULL;
-}
-
-static const char *
-cell_channel(const row *w, char *buf, size_t n)
-{
-    return w->r ? (snprintf(buf, n, "%d", ch_of(w)->index), buf) : NULL;
-}
-
-static const char *
-cell_name(const row *w, char *buf, size_t n)
-{
-    (void)buf, (void)n;
-    return w->r ? ch_of(w)->name : NULL;
-}
-
-static const char *
-cell_unit(const row *w, char *buf, size_t n)
-{
-    (void)buf, (void)n;
-    return w->r ? gr_recording_accel_unit_name(ch_of(w)->unit) : NULL;
-}
-
-static const char *
-cell_fs(const row *w, char *buf, size_t n)
-{
-    return w->r ? (snprintf(buf, n, "%.17g", w->r->a->fs_hz), buf) : NULL;
-}
-
-static const char *
-cell_frames(const row *w, char *buf, size_t n)
-{
-    return w->r ? (snprintf(buf, n, "%lld", w->r->rec->frames), buf) : NULL;
-}
-
-static const char *
-cell_mesh(const row *w, char *buf, size_t n)
-{
-    return w->r ? (snprintf(buf, n, "%.17g", w->r->mesh_hz), buf) : NULL;
-}
-
-/* The `_m_s2` columns hold accelerations only, the `_m_s` ones velocities only (in m/s): a
- * channel's values go to the pair of its quantity, the other pair stays empty. */
-static bool
-in_quantity(const row *w, bool velocity)
-{
-    return w->r && gr_recording_unit_is_velocity(ch_of(w)->unit) == velocity;
-}
-
-static const char *
-rms_cell(const row *w, bool velocity, char *buf, size_t n)
-{
-    if (!in_quantity(w, velocity))
-        return NULL;
-    snprintf(buf, n, "%.9g", gr_recording_unit_to_si(ch_of(w)->unit, w->r->a->rms_raw[w->c]));
-    return buf;
-}
-
-static const char *
-cell_rms(const row *w, char *buf, size_t n)
-{
-    return rms_cell(w, false, buf, n);
-}
-
-static const char *
-cell_rms_v(const row *w, char *buf, size_t n)
-{
-    return rms_cell(w, true, buf, n);
-}
-
-/* Mesh order k (1 or 2) when it was found: its peak amplitude [m/s^2, or m/s for a
- * velocity] or frequency [Hz]. */
-static const char *
-harmonic_cell(const row *w, int k, bool amp, char *buf, size_t n)
-{
-    if (!w->r)
-        return NULL;
-    const gr_harmonics *h = &w->r->a->raw[w->c];
-    const gr_harmonic *g = k <= (int)h->n ? &h->h[k - 1] : NULL;
-    if (!g || !g->found)
-        return NULL;
-    snprintf(buf, n, "%.9g",
-             amp ? gr_recording_unit_to_si(ch_of(w)->unit, g->amp_peak) : g->freq_hz);
-    return buf;
-}
-
-static const char *
-cell_amp_1x(const row *w, char *buf, size_t n)
-{
-    return in_quantity(w, false) ? harmonic_cell(w, 1, true, buf, n) : NULL;
-}
-
-static const char *
-cell_amp_1x_v(const row *w, char *buf, size_t n)
-{
-    return in_quantity(w, true) ? harmonic_cell(w, 1, true, buf, n) : NULL;
-}
-
-static const char *
-cell_amp_2x_v(const row *w, char *buf, size_t n)
-{
-    return in_quantity(w, true) ? harmonic_cell(w, 2, true, buf, n) : NULL;
-}
-
-static const char *
-cell_freq_1x(const row *w, char *buf, size_t n)
-{
-    return harmonic_cell(w, 1, false, buf, n);
-}
-
-static const char *
-cell_amp_2x(const row *w, char *buf, size_t n)
-{
-    return in_quantity(w, false) ? harmonic_cell(w, 2, true, buf, n) : NULL;
-}
-
-static const char *
-cell_freq_2x(const row *w, char *buf, size_t n)
-{
-    return harmonic_cell(w, 2, false, buf, n);
-}
-
-static const char *
-cell_share(const row *w, char *buf, size_t n)
-{
-    if (!w->r || !isfinite(w->r->a->raw[w->c].share_1x_2x))
-        return NULL;
-    snprintf(buf, n, "%.6g", w->r->a->raw[w->c].share_1x_2x);
-    return buf;
-}
-
-static const char *
-cell_dominant(const row *w, char *buf, size_t n)
-{
-    (void)buf, (void)n;
-    if (!w->r)
-        return NULL;
-    int d = w->r->a->raw[w->c].dominant;
-    return d ? dominant_name(d) : "unknown";
-}
-
-static const char *
-cell_status(const row *w, char *buf, size_t n)
-{
-    (void)buf, (void)n;
     return w->r ? "ok" : "failed";
 }
-
 static const char *
-cell_error(const row *w, char *buf, size_t n)
+own_error(const row *w)
 {
-    (void)buf, (void)n;
     return w->r ? NULL : w->err;
 }
 
+#define COL(N, T, K, F)                                                                            \
+    {                                                                                              \
+        .name = N, .table = T, .ntable = NF(T), .key = K, .fmt = F                                 \
+    }
+#define QCOL(N, T, K)                                                                              \
+    {                                                                                              \
+        .name = N, .quoted = true, .table = T, .ntable = NF(T), .key = K                           \
+    }
+#define HCOL(N, K, O, V)                                                                           \
+    {                                                                                              \
+        .name = N, .table = harmonic_fields, .ntable = NF(harmonic_fields), .key = K, .order = O,  \
+        .velocity = V, .fmt = "%.9g"                                                               \
+    }
+
 /* The summary's columns: the header and every row come from here. */
-static const struct {
-    const char *name;
-    bool quoted; /* in double quotes (paths and messages hold commas and quotes) */
-    cell_fn cell;
-} batch_fields[] = {
-    {"recording", true, cell_recording},
-    {"file", true, cell_file},
-    {"format", true, cell_format},
-    {"channel", false, cell_channel},
-    {"name", false, cell_name},
-    {"unit", false, cell_unit},
-    {"fs_hz", false, cell_fs},
-    {"frames", false, cell_frames},
-    {"mesh_freq_hz", false, cell_mesh},
-    {"rms_m_s2", false, cell_rms},
-    {"amp_1x_m_s2", false, cell_amp_1x},
-    {"freq_1x_hz", false, cell_freq_1x},
-    {"amp_2x_m_s2", false, cell_amp_2x},
-    {"freq_2x_hz", false, cell_freq_2x},
-    {"share_1x_2x", false, cell_share},
-    {"dominant", false, cell_dominant},
-    {"status", false, cell_status},
-    {"error", true, cell_error},
-    {"rms_m_s", false, cell_rms_v},
-    {"amp_1x_m_s", false, cell_amp_1x_v},
-    {"amp_2x_m_s", false, cell_amp_2x_v},
+static const column batch_columns[] = {
+    {.name = "recording", .quoted = true, .own = own_recording},
+    QCOL("file", root_fields, "file"),
+    QCOL("format", root_fields, "format"),
+    COL("channel", channel_fields, "channel", "%ld"),
+    COL("name", channel_fields, "name", NULL),
+    COL("unit", channel_fields, "unit", NULL),
+    COL("fs_hz", root_fields, "fs_hz", "%.17g"),
+    COL("frames", root_fields, "file_frames", "%ld"),
+    COL("mesh_freq_hz", root_fields, "mesh_freq_hz", "%.17g"),
+    COL("rms_m_s2", pass_fields, "rms", "%.9g"),
+    HCOL("amp_1x_m_s2", "amp_peak", 1, 0),
+    HCOL("freq_1x_hz", "freq_hz", 1, 0),
+    HCOL("amp_2x_m_s2", "amp_peak", 2, 0),
+    HCOL("freq_2x_hz", "freq_hz", 2, 0),
+    COL("share_1x_2x", pass_fields, "share_1x_2x", "%.6g"),
+    {.name = "dominant",
+     .table = pass_fields,
+     .ntable = NF(pass_fields),
+     .key = "dominant",
+     .none = "unknown"},
+    {.name = "status", .own = own_status},
+    {.name = "error", .quoted = true, .own = own_error},
+    {.name = "rms_m_s",
+     .table = pass_fields,
+     .ntable = NF(pass_fields),
+     .key = "rms",
+     .velocity = 1,
+     .fmt = "%.9g"},
+    HCOL("amp_1x_m_s", "amp_peak", 1, 1),
+    HCOL("amp_2x_m_s", "amp_peak", 2, 1),
 };
-#define NFIELDS (sizeof batch_fields / sizeof batch_fields[0])
+#define NCOLUMNS (sizeof batch_columns / sizeof batch_columns[0])
+
+/* The field of column k as a column cell: NULL for an empty cell, else text (in buf or
+ * elsewhere). */
+static const char *
+column_cell(const column *k, const row *w, char *buf, size_t n)
+{
+    if (k->own)
+        return k->own(w);
+    if (!w->r)
+        return NULL;
+    at a = {.r = w->r, .c = w->c};
+    const field *e = NULL;
+    for (size_t i = 0; i < k->ntable && !e; i++)
+        if (k->table[i].key && strcmp(k->table[i].key, k->key) == 0)
+            e = &k->table[i];
+    if (!e)
+        abort(); /* a column of a key its table does not have: a mistake in this file */
+    if (k->order && (size_t)k->order > pass_at(&a)->n)
+        return NULL;
+    a.k = k->order ? (size_t)k->order - 1 : 0;
+    gr_accel_unit u = ch_at(&a)->unit;
+    if (e->accel && gr_recording_unit_is_velocity(u) != (k->velocity == 1))
+        return NULL;
+    val v = e->get(&a);
+    if (e->kind == F_STR)
+        return v.s ? v.s : k->none;
+    if (e->kind == F_INT)
+        snprintf(buf, n, k->fmt, v.i);
+    else if (!isfinite(v.x))
+        return NULL;
+    else
+        snprintf(buf, n, k->fmt, e->accel ? gr_recording_unit_to_si(u, v.x) : v.x);
+    return buf;
+}
 
 void
 gr_analyze_out_batch_header(FILE *f)
 {
-    for (size_t i = 0; i < NFIELDS; i++)
-        fprintf(f, "%s%s", i ? "," : "", batch_fields[i].name);
+    for (size_t i = 0; i < NCOLUMNS; i++)
+        fprintf(f, "%s%s", i ? "," : "", batch_columns[i].name);
     fprintf(f, "\n");
 }
 
@@ -732,11 +1039,11 @@ static void
 put_row(FILE *f, const row *w)
 {
     char buf[64];
-    for (size_t i = 0; i < NFIELDS; i++) {
-        const char *s = batch_fields[i].cell(w, buf, sizeof buf);
+    for (size_t i = 0; i < NCOLUMNS; i++) {
+        const char *s = column_cell(&batch_columns[i], w, buf, sizeof buf);
         if (i)
             fputc(',', f);
-        if (s && batch_fields[i].quoted)
+        if (s && batch_columns[i].quoted)
             put_quoted(f, s);
         else if (s)
             fputs(s, f);
