@@ -82,6 +82,16 @@ const char *gr_analyze_out_batch_error(const gr_analyze_out_batch *b, size_t i);
 /* The summary CSV: the header, then every recording's rows in the order given. */
 void gr_analyze_out_batch_csv(const gr_analyze_out_batch *b, FILE *f);
 void gr_analyze_out_batch_destroy(gr_analyze_out_batch *b); /* NULL is a no-op */
+/* What `gearrig analyze` writes of a batch: the summary CSV to csv (through gr_outfile; "-":
+ * stdout, NULL: none) and, unless the CSV has stdout, the line "N recordings: A analysed,
+ * F failed[; summary in CSV]" on stdout. GR_OK or the write's error. */
+int gr_analyze_out_batch_write(const gr_analyze_out_batch *b, const char *csv);
+
+/* One recording as `gearrig analyze` gives it: analysed with cfg, the spectrum CSV (scaling
+ * sc) to csv when not NULL, then the JSON document (json) or, unless the CSV has stdout,
+ * the text on stdout. GR_OK or the error (gr_error_msg()). */
+int gr_analyze_out_one(const char *sidecar, const gr_analysis_cfg *cfg, gr_spec_scaling sc,
+                       const char *csv, bool json);
 
 /* The summary's header line, and one recording's rows: a row per channel of r, or (r NULL)
  * the one row of a failure with its message err. */

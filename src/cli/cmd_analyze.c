@@ -113,23 +113,6 @@ static const cli_command analyze_cmd = {
         "fails is reported and the others go on; the exit status is 1 if any failed.\n",
 };
 
-static int
-analyze(const char *sidecar, const options *o)
-{
-    gr_analyze_out r;
-    int rc = gr_analyze_out_run(sidecar, &o->cfg, &r);
-    if (rc == GR_OK && o->csv)
-        rc = gr_analyze_out_csv(&r, (gr_spec_scaling)o->scaling, o->csv);
-    if (rc == GR_OK && o->json) {
-        rc = gr_analyze_out_write_json(&r, stdout);
-    } else if (rc == GR_OK && !gr_outfile_is_stdout(o->csv)) { /* stdout holds the CSV alone */
-        gr_analyze_out_text(&r, stdout);
-        rc = gr_outfile_flush_stdout();
-    }
-    gr_analyze_out_free(&r);
-    return rc;
-}
-
 /* Several recordings into one summary (analyze_out.h); a failure is reported on stderr
  * and in its row, and the others go on. Exit 1 when any failed. */
 static int
@@ -144,23 +127,7 @@ batch(char **sidecars, int n, const options *o)
     for (int i = 0; i < n; i++)
         if (gr_analyze_out_batch_error(b, (size_t)i))
             fprintf(stderr, "gearrig: %s\n", gr_analyze_out_batch_error(b, (size_t)i));
-    int rc = GR_OK;
-    if (o->csv) {
-        bool to_stdout = gr_outfile_is_stdout(o->csv);
-        gr_outfile *f = to_stdout ? NULL : gr_outfile_open(o->csv);
-        if (!to_stdout && !f)
-            rc = gr_error_code();
-        else {
-            gr_analyze_out_batch_csv(b, to_stdout ? stdout : gr_outfile_stream(f));
-            rc = to_stdout ? gr_outfile_flush_stdout() : gr_outfile_commit(f);
-        }
-    }
-    if (!gr_outfile_is_stdout(o->csv)) {
-        printf("%d recordings: %d analysed, %zu failed%s%s\n", n, n - (int)failed, failed,
-               o->csv ? "; summary in " : "", o->csv ? o->csv : "");
-        if (rc == GR_OK)
-            rc = gr_outfile_flush_stdout();
-    }
+    int rc = gr_analyze_out_batch_write(b, o->csv);
     gr_analyze_out_batch_destroy(b);
     if (rc != GR_OK)
         return cli_fail();
@@ -212,5 +179,8 @@ cmd_analyze(int argc, char **argv)
         return cli_fail();
     if (argc - first > 1)
         return batch(argv + first, argc - first, &o);
-    return analyze(argv[first], &o) == GR_OK ? CLI_EXIT_OK : cli_fail();
+    return gr_analyze_out_one(argv[first], &o.cfg, (gr_spec_scaling)o.scaling, o.csv, o.json)
+                   == GR_OK
+               ? CLI_EXIT_OK
+               : cli_fail();
 }

@@ -1154,3 +1154,41 @@ gr_analyze_out_batch_destroy(gr_analyze_out_batch *b)
     free(b->slot);
     free(b);
 }
+
+int
+gr_analyze_out_batch_write(const gr_analyze_out_batch *b, const char *csv)
+{
+    int rc = GR_OK;
+    bool to_stdout = gr_outfile_is_stdout(csv);
+    gr_outfile *f = csv && !to_stdout ? gr_outfile_open(csv) : NULL;
+    if (csv && !to_stdout && !f) {
+        rc = gr_error_code(); /* the summary line still says what was analysed */
+    } else if (csv) {
+        gr_analyze_out_batch_csv(b, to_stdout ? stdout : gr_outfile_stream(f));
+        rc = to_stdout ? gr_outfile_flush_stdout() : gr_outfile_commit(f);
+    }
+    if (to_stdout)
+        return rc;
+    size_t failed = gr_analyze_out_batch_failed(b);
+    printf("%zu recordings: %zu analysed, %zu failed%s%s\n", b->n, b->n - failed, failed,
+           csv ? "; summary in " : "", csv ? csv : "");
+    return rc == GR_OK ? gr_outfile_flush_stdout() : rc;
+}
+
+int
+gr_analyze_out_one(const char *sidecar, const gr_analysis_cfg *cfg, gr_spec_scaling sc,
+                   const char *csv, bool json)
+{
+    gr_analyze_out r;
+    int rc = gr_analyze_out_run(sidecar, cfg, &r);
+    if (rc == GR_OK && csv)
+        rc = gr_analyze_out_csv(&r, sc, csv);
+    if (rc == GR_OK && json) {
+        rc = gr_analyze_out_write_json(&r, stdout);
+    } else if (rc == GR_OK && !gr_outfile_is_stdout(csv)) { /* stdout holds the CSV alone */
+        gr_analyze_out_text(&r, stdout);
+        rc = gr_outfile_flush_stdout();
+    }
+    gr_analyze_out_free(&r);
+    return rc;
+}
