@@ -13,6 +13,7 @@
 
 #include "gearrig/gearset.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -34,5 +35,11 @@ int gr_geometry_out_csv(const char *path, const gr_gearset *sets, size_t n);
 /* The keys of a gear config (gr_gearset_schema): section, key, type, whether required,
  * range and meaning, one a line with a header line. */
 void gr_geometry_out_schema(FILE *f);
+
+/* `gearrig geometry` on paths[0..n-1] (1 <= n <= GR_GEOMETRY_OUT_MAX): each pair loaded
+ * (gr_gearset_load_geometry: any pair, no load needed), the CSV to csv when not NULL, then
+ * the JSON document (json) or, unless the CSV has stdout, the table on stdout. GR_OK or the
+ * first error (gr_error_msg()). */
+int gr_geometry_out_command(const char *const *paths, size_t n, const char *csv, bool json);
 
 #endif

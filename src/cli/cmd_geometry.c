@@ -12,12 +12,10 @@
 #include "options.h"
 
 #include "gearrig/error.h"
-#include "gearrig/gearset.h"
 #include "gearrig/geometry_out.h"
 
 #include <stddef.h>
 #include <stdio.h>
-#include <stdlib.h>
 
 #define MAX_CONFIGS GR_GEOMETRY_OUT_MAX
 
@@ -91,24 +89,6 @@ cmd_geometry(int argc, char **argv)
     if (n > MAX_CONFIGS)
         return cli_usage_error("geometry", "at most %d configs at once: '%s'", MAX_CONFIGS,
                                argv[first + MAX_CONFIGS]);
-    gr_gearset *sets = calloc(n, sizeof *sets);
-    if (!sets) {
-        gr_error(GR_ENOMEM, "out of memory: '%s'", "geometry");
-        return cli_fail();
-    }
-    int rc = GR_OK;
-    for (size_t i = 0; i < n && rc == GR_OK; i++)
-        rc = gr_gearset_load_geometry(argv[first + (int)i], &sets[i]); /* any pair */
-    if (rc == GR_OK && csv)
-        rc = gr_geometry_out_csv(csv, sets, n);
-    if (rc == GR_OK) {
-        if (json) {
-            rc = gr_geometry_out_json(stdout, sets, (const char *const *)(argv + first), n);
-        } else if (!gr_outfile_is_stdout(csv)) { /* stdout holds the CSV alone */
-            gr_geometry_out_text(stdout, sets, n);
-            rc = gr_outfile_flush_stdout();
-        }
-    }
-    free(sets);
+    int rc = gr_geometry_out_command((const char *const *)(argv + first), n, csv, json);
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

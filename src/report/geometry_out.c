@@ -17,6 +17,7 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *
@@ -697,4 +698,25 @@ gr_geometry_out_schema(FILE *f)
         fprintf(f, "%-14s %-36s %-7s %-10s %s%s\n", k->section, k->key, type,
                 (k->flags & GR_KEY_REQUIRED) ? "required" : "optional", range, k->help);
     }
+}
+
+int
+gr_geometry_out_command(const char *const *paths, size_t n, const char *csv, bool json)
+{
+    gr_gearset *sets = calloc(n, sizeof *sets);
+    if (!sets)
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", "geometry");
+    int rc = GR_OK;
+    for (size_t i = 0; i < n && rc == GR_OK; i++)
+        rc = gr_gearset_load_geometry(paths[i], &sets[i]);
+    if (rc == GR_OK && csv)
+        rc = gr_geometry_out_csv(csv, sets, n);
+    if (rc == GR_OK && json) {
+        rc = gr_geometry_out_json(stdout, sets, paths, n);
+    } else if (rc == GR_OK && !gr_outfile_is_stdout(csv)) { /* stdout holds the CSV alone */
+        gr_geometry_out_text(stdout, sets, n);
+        rc = gr_outfile_flush_stdout();
+    }
+    free(sets);
+    return rc;
 }
