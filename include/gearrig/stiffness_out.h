@@ -14,6 +14,7 @@
 #include "gearrig/gearset.h"
 #include "gearrig/mesh.h"
 
+#include <stdbool.h>
 #include <stdio.h>
 
 /* The summary of m (built from gs; path names the config) on f. */
@@ -28,5 +29,14 @@ int gr_stiffness_out_json(FILE *f, const gr_gearset *gs, const char *path, const
  * as many pair columns as pairs are ever in contact. Written through outfile.h to path
  * ("-": stdout): GR_OK or GR_EIO naming it. */
 int gr_stiffness_out_csv(const char *path, const gr_mesh *m);
+
+/* `gearrig stiffness` on the config at path: loaded, its [stiffness] samples and
+ * fourier_order replaced by samples (> 0) and order (>= 0) when given, the mesh built, the
+ * CSV to csv when not NULL, then the JSON document (json) or, unless the CSV has stdout,
+ * the summary on stdout. GR_OK or the error (gr_error_msg()); *option_at_fault is true when
+ * the error is one option given against the config's other value (the fit needs more
+ * samples than twice its order), a usage error of the command. */
+int gr_stiffness_out_command(const char *path, long samples, long order, const char *csv, bool json,
+                             bool *option_at_fault);
 
 #endif

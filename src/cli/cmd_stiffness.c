@@ -13,13 +13,10 @@
 
 #include "gearrig/error.h"
 #include "gearrig/fourier.h"
-#include "gearrig/gearset.h"
-#include "gearrig/mesh.h"
 #include "gearrig/stiffness_out.h"
 
 #include <stddef.h>
 #include <stdio.h>
-#include <stdlib.h>
 
 typedef struct {
     bool json;
@@ -96,46 +93,9 @@ cmd_stiffness(int argc, char **argv)
                                "--samples (%ld) must exceed twice --fourier (%ld): "
                                "'%ld'",
                                samples, order, samples);
-    const char *path = argv[first];
-    gr_gearset *gs = malloc(sizeof *gs);
-    if (!gs) {
-        gr_error(GR_ENOMEM, "out of memory: '%s'", path);
-        return cli_fail();
-    }
-    int rc = gr_gearset_load(path, gs);
-    gr_mesh *m = NULL;
-    if (rc == GR_OK) {
-        if (samples > 0)
-            gs->stiffness.samples = (int)samples;
-        if (order >= 0)
-            gs->stiffness.fourier_order = (int)order;
-        /* One value from an option, the other from the config: the option is at fault. */
-        int ns = gs->stiffness.samples, no = gs->stiffness.fourier_order;
-        if ((samples > 0) != (order >= 0) && ns <= 2 * no) {
-            free(gs);
-            if (samples > 0)
-                return cli_usage_error("stiffness",
-                                       "--samples (%d) must exceed twice the "
-                                       "config's [stiffness] fourier_order (%d): '%d'",
-                                       ns, no, ns);
-            return cli_usage_error("stiffness",
-                                   "--fourier (%d) must be below half the config's "
-                                   "[stiffness] samples (%d): '%d'",
-                                   no, ns, no);
-        }
-        m = gr_mesh_create(gs);
-        if (!m)
-            rc = gr_error_prefix(GR_EINVAL, "%s", path);
-    }
-    if (rc == GR_OK && csv)
-        rc = gr_stiffness_out_csv(csv, m);
-    if (rc == GR_OK && json)
-        rc = gr_stiffness_out_json(stdout, gs, path, m);
-    else if (rc == GR_OK && !gr_outfile_is_stdout(csv)) { /* stdout holds the CSV alone */
-        gr_stiffness_out_text(stdout, gs, path, m);
-        rc = gr_outfile_flush_stdout();
-    }
-    gr_mesh_destroy(m);
-    free(gs);
+    bool option_at_fault;
+    int rc = gr_stiffness_out_command(argv[first], samples, order, csv, json, &option_at_fault);
+    if (rc != GR_OK && option_at_fault)
+        return cli_usage_error("stiffness", "%s", gr_error_msg());
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

@@ -17,6 +17,7 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Pair columns in the CSV: the most pairs ever in contact, ceil(eps_alpha). */
@@ -289,4 +290,55 @@ gr_stiffness_out_text(FILE *f, const gr_gearset *gs, const char *path, const gr_
     fillet_text(f, gs, m);
     fourier_text(f, gr_mesh_fourier(m));
     iso_text(f, gs, t);
+}
+
+/* The options' values into gs's [stiffness]: GR_OK, or GR_EINVAL when one option given
+ * against the config's other value leaves no more samples than twice the order. */
+static int
+apply_options(gr_gearset *gs, long samples, long order)
+{
+    if (samples > 0)
+        gs->stiffness.samples = (int)samples;
+    if (order >= 0)
+        gs->stiffness.fourier_order = (int)order;
+    /* One value from an option, the other from the config: the option is at fault. */
+    int ns = gs->stiffness.samples, no = gs->stiffness.fourier_order;
+    if ((samples > 0) == (order >= 0) || ns > 2 * no)
+        return GR_OK;
+    if (samples > 0)
+        return gr_error(GR_EINVAL,
+                        "--samples (%d) must exceed twice the config's [stiffness] "
+                        "fourier_order (%d): '%d'",
+                        ns, no, ns);
+    return gr_error(GR_EINVAL,
+                    "--fourier (%d) must be below half the config's [stiffness] samples (%d): "
+                    "'%d'",
+                    no, ns, no);
+}
+
+int
+gr_stiffness_out_command(const char *path, long samples, long order, const char *csv, bool json,
+                         bool *option_at_fault)
+{
+    *option_at_fault = false;
+    gr_gearset *gs = malloc(sizeof *gs);
+    if (!gs)
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", path);
+    int rc = gr_gearset_load(path, gs);
+    gr_mesh *m = NULL;
+    if (rc == GR_OK && (rc = apply_options(gs, samples, order)) != GR_OK)
+        *option_at_fault = true;
+    else if (rc == GR_OK && !(m = gr_mesh_create(gs)))
+        rc = gr_error_prefix(GR_EINVAL, "%s", path);
+    if (rc == GR_OK && csv)
+        rc = gr_stiffness_out_csv(csv, m);
+    if (rc == GR_OK && json)
+        rc = gr_stiffness_out_json(stdout, gs, path, m);
+    else if (rc == GR_OK && !gr_outfile_is_stdout(csv)) { /* stdout holds the CSV alone */
+        gr_stiffness_out_text(stdout, gs, path, m);
+        rc = gr_outfile_flush_stdout();
+    }
+    gr_mesh_destroy(m);
+    free(gs);
+    return rc;
 }
