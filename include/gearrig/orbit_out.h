@@ -41,4 +41,11 @@ typedef struct {
 int gr_orbit_out_summary(FILE *f, bool json, const gr_orbit_out_info *in, const gr_orbit *o,
                          const gr_class *cls);
 
+/* `gearrig orbit` on a model at its base point: the orbit at param = value (gr_orbit_run:
+ * transient, periods recorded, per_period samples a period), its files into dir, and its
+ * summary on stdout (json: one document). GR_OK or the error (gr_error_msg()). */
+int gr_orbit_out_command(gr_gearsys_model *m, gr_gearsys_param which, const char *param,
+                         double value, const char *dir, bool json, long transient, long periods,
+                         long per_period);
+
 #endif

@@ -107,19 +107,8 @@ cmd_orbit(int argc, char **argv)
     if (gr_gearsys_model_load_at(argv[first], which, !o.hold_torque, o.omega, o.value, &m, &at)
         != GR_OK)
         return cli_model_fail("orbit", at);
-    gr_orbit r = {0};
-    gr_class cls = {0};
-    char title[256];
-    gr_orbit_out_title(&m, which, o.value, title, sizeof title);
-    gr_orbit_out_info in = {m.gs.name, o.param, o.dir,
-                            title,     o.value, gr_gearsys_get(&m.g, GR_GEARSYS_SPEED),
-                            o.periods};
-    int rc = gr_orbit_run(&m, o.transient, o.periods, o.per, &r, &cls);
-    if (rc == GR_OK)
-        rc = gr_orbit_out_files(o.dir, title, &m.sys, &r);
-    if (rc == GR_OK)
-        rc = gr_orbit_out_summary(stdout, o.json, &in, &r, &cls);
-    gr_orbit_free(&r);
+    int rc = gr_orbit_out_command(&m, which, o.param, o.value, o.dir, o.json, o.transient,
+                                  o.periods, o.per);
     gr_gearsys_model_free(&m);
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

@@ -204,3 +204,22 @@ gr_orbit_out_summary(FILE *f, bool json, const gr_orbit_out_info *in, const gr_o
     gr_json_destroy(root);
     return rc;
 }
+
+int
+gr_orbit_out_command(gr_gearsys_model *m, gr_gearsys_param which, const char *param, double value,
+                     const char *dir, bool json, long transient, long periods, long per_period)
+{
+    gr_orbit r = {0};
+    gr_class cls = {0};
+    char title[256];
+    gr_orbit_out_title(m, which, value, title, sizeof title);
+    gr_orbit_out_info in = {
+        m->gs.name, param, dir, title, value, gr_gearsys_get(&m->g, GR_GEARSYS_SPEED), periods};
+    int rc = gr_orbit_run(m, transient, periods, per_period, &r, &cls);
+    if (rc == GR_OK)
+        rc = gr_orbit_out_files(dir, title, &m->sys, &r);
+    if (rc == GR_OK)
+        rc = gr_orbit_out_summary(stdout, json, &in, &r, &cls);
+    gr_orbit_free(&r);
+    return rc;
+}
