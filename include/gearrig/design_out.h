@@ -16,6 +16,7 @@
 
 #include "gearrig/design.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -67,5 +68,13 @@ int gr_design_out_config(const char *path, const gr_design_spec *s, const gr_des
 
 /* The two fronts as a PNG figure: GR_OK or the plot's error. */
 int gr_design_out_plot(const char *png, const gr_design_out_result *r);
+
+/* `gearrig design` on the spec at path: the search (gr_design_out_run), the comparison with
+ * the config against (NULL: none), the best design as a config to output and the fronts'
+ * figure to plot (NULL: not asked for; each an error when no candidate is feasible, so that
+ * a script does not take an old file for the answer), and the result on stdout (json: one
+ * document). GR_OK or the error (gr_error_msg()). */
+int gr_design_out_command(const char *path, const char *against, const char *output,
+                          const char *plot, bool json);
 
 #endif

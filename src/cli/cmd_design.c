@@ -12,7 +12,6 @@
 #include "cli.h"
 #include "options.h"
 
-#include "gearrig/design.h"
 #include "gearrig/design_out.h"
 #include "gearrig/error.h"
 
@@ -76,27 +75,6 @@ cmd_design(int argc, char **argv)
         return st;
     if (argc - first != 1)
         return cli_usage(&design_cmd, CLI_EXIT_USAGE);
-    gr_design_spec spec;
-    gr_design_out_result r;
-    if (gr_design_spec_load(argv[first], &spec) != GR_OK
-        || gr_design_out_run(&spec, argv[first], &r) != GR_OK)
-        return cli_fail();
-    int rc = o.against ? gr_design_out_against(&r, o.against) : GR_OK;
-    if (rc == GR_OK && r.opt.found && o.output)
-        rc = gr_design_out_config(o.output, &spec, &r.best);
-    if (rc == GR_OK && r.opt.found && o.plot)
-        rc = gr_design_out_plot(o.plot, &r);
-    if (rc == GR_OK && o.json) {
-        rc = gr_design_out_json(stdout, &r);
-    } else if (rc == GR_OK) {
-        gr_design_out_text(stdout, &r);
-        rc = gr_outfile_flush_stdout();
-    }
-    /* Asked for a design and given none: a script must not take the old file for it. */
-    if (rc == GR_OK && !r.opt.found && (o.output || o.plot))
-        rc = gr_error(GR_EINVAL, "%s: no candidate satisfies a)-e) on the grid, so %s: '%s'",
-                      argv[first], o.output ? "no design is written" : "no front is plotted",
-                      o.output ? o.output : o.plot);
-    gr_design_out_free(&r);
+    int rc = gr_design_out_command(argv[first], o.against, o.output, o.plot, o.json);
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

@@ -476,3 +476,32 @@ gr_design_out_text(FILE *f, const gr_design_out_result *r)
     if (r->against)
         against_text(f, r);
 }
+
+int
+gr_design_out_command(const char *path, const char *against, const char *output, const char *plot,
+                      bool json)
+{
+    gr_design_spec spec;
+    gr_design_out_result r;
+    int rc = gr_design_spec_load(path, &spec);
+    if (rc != GR_OK || (rc = gr_design_out_run(&spec, path, &r)) != GR_OK)
+        return rc;
+    rc = against ? gr_design_out_against(&r, against) : GR_OK;
+    if (rc == GR_OK && r.opt.found && output)
+        rc = gr_design_out_config(output, &spec, &r.best);
+    if (rc == GR_OK && r.opt.found && plot)
+        rc = gr_design_out_plot(plot, &r);
+    if (rc == GR_OK && json) {
+        rc = gr_design_out_json(stdout, &r);
+    } else if (rc == GR_OK) {
+        gr_design_out_text(stdout, &r);
+        rc = gr_outfile_flush_stdout();
+    }
+    /* Asked for a design and given none: a script must not take the old file for it. */
+    if (rc == GR_OK && !r.opt.found && (output || plot))
+        rc = gr_error(GR_EINVAL, "%s: no candidate satisfies a)-e) on the grid, so %s: '%s'", path,
+                      output ? "no design is written" : "no front is plotted",
+                      output ? output : plot);
+    gr_design_out_free(&r);
+    return rc;
+}
