@@ -101,17 +101,7 @@ cmd_friction(int argc, char **argv)
         return cli_usage(&friction_cmd, CLI_EXIT_USAGE);
     if (cli_check_csv("friction", o.csv, o.json) != CLI_EXIT_OK)
         return CLI_EXIT_USAGE;
-    gr_friction_out_view r;
-    if (gr_friction_out_load(&r, argv[first], o.condition, (size_t)o.points) != GR_OK)
-        return cli_fail();
-    memcpy(r.show, show, sizeof r.show);
-    int rc = o.csv ? gr_friction_out_csv(o.csv, &r) : GR_OK;
-    if (rc == GR_OK && o.json) {
-        rc = gr_friction_out_json(stdout, &r);
-    } else if (rc == GR_OK && !gr_outfile_is_stdout(o.csv)) { /* stdout holds the CSV alone */
-        gr_friction_out_text(stdout, &r);
-        rc = gr_outfile_flush_stdout();
-    }
-    gr_friction_out_free(&r);
+    int rc =
+        gr_friction_out_command(argv[first], o.condition, (size_t)o.points, show, o.csv, o.json);
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

@@ -324,3 +324,23 @@ gr_friction_out_text(FILE *f, const gr_friction_out_view *r)
         fprintf(f, "(every %zuth of %zu positions; --csv FILE for all)\n", step, fp->n);
     fprintf(f, "mu is signed by the sliding direction: < 0 before P, > 0 after it.\n");
 }
+
+int
+gr_friction_out_command(const char *path, const char *condition, size_t n,
+                        const bool show[GR_FRICTION_NMODELS], const char *csv, bool json)
+{
+    gr_friction_out_view r;
+    int rc = gr_friction_out_load(&r, path, condition, n);
+    if (rc != GR_OK)
+        return rc;
+    memcpy(r.show, show, sizeof r.show);
+    rc = csv ? gr_friction_out_csv(csv, &r) : GR_OK;
+    if (rc == GR_OK && json) {
+        rc = gr_friction_out_json(stdout, &r);
+    } else if (rc == GR_OK && !gr_outfile_is_stdout(csv)) { /* stdout holds the CSV alone */
+        gr_friction_out_text(stdout, &r);
+        rc = gr_outfile_flush_stdout();
+    }
+    gr_friction_out_free(&r);
+    return rc;
+}
