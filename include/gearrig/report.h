@@ -52,4 +52,10 @@ typedef struct {
 int gr_report_run(gr_session *s, const gr_report_cfg *cfg, gr_report *out);
 void gr_report_free(gr_report *r);
 
+/* `gearrig report` as a whole (report_job.c): the session at path, the report run with cfg
+ * (cfg->command ignored: the command is made here from path, dest, svg and dense, each
+ * word shell-quoted so that it can be pasted back), the closing line on cfg->progress, and
+ * on stdout summary.json (json) or two lines: the page written and the claims' count. */
+int gr_report_command(const char *path, const gr_report_cfg *cfg, bool json);
+
 #endif

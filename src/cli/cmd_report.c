@@ -1,18 +1,15 @@
 /* src/cli/cmd_report.c: `gearrig report`, simulation against test for every setup of a session.
  *
- * The options, then the library's calls (report.h): the session (configs/cl100.ini by
- * default, here or in the data dir: datadir.h) and everything it names loaded and checked,
- * the report built in a temporary folder that replaces the previous one only when
- * complete. The command is recorded shell-quoted (gr_path_shell_append), so that it can be
- * pasted back.
+ * The options, then the library's call (report.h's gr_report_command): the session
+ * (configs/cl100.ini by default, here or in the data dir: datadir.h) and everything it names
+ * loaded and checked, the report built in a temporary folder that replaces the previous one
+ * only when complete, the command recorded shell-quoted so that it can be pasted back.
  */
 #include "cli.h"
 #include "options.h"
 
 #include "gearrig/datadir.h"
 #include "gearrig/error.h"
-#include "gearrig/json.h"
-#include "gearrig/path.h"
 #include "gearrig/report.h"
 
 #include <stdbool.h>
@@ -66,49 +63,6 @@ static const cli_command report_cmd = {
 };
 
 /* The report of session path: run, then its summary on stdout. */
-static int
-run_report(const options *o, const char *path)
-{
-    char command[8192] = "";
-    gr_path_shell_append(command, sizeof command, "gearrig");
-    gr_path_shell_append(command, sizeof command, "report");
-    gr_path_shell_append(command, sizeof command, path);
-    if (o->out) {
-        gr_path_shell_append(command, sizeof command, "-o");
-        gr_path_shell_append(command, sizeof command, o->out);
-    }
-    if (o->svg)
-        gr_path_shell_append(command, sizeof command, "--svg");
-    if (o->dense)
-        gr_path_shell_append(command, sizeof command, "--dense");
-    /* Progress only for a person watching: a log or a pipe gets none. */
-    FILE *progress = !o->quiet && isatty(STDERR_FILENO) ? stderr : NULL;
-    gr_session *ss = NULL;
-    gr_report r = {0};
-    gr_report_cfg cfg = {
-        .dest = o->out, .command = command, .svg = o->svg, .progress = progress, .dense = o->dense};
-    int rc = gr_session_create(path, &ss);
-    if (rc == GR_OK)
-        rc = gr_report_run(ss, &cfg, &r);
-    if (rc == GR_OK && progress)
-        fprintf(progress, "gearrig report: done in %.1f s; index.html %.2f MB\n", r.elapsed_s,
-                (double)r.page_bytes / 1e6);
-    if (rc == GR_OK && o->json)
-        rc = gr_json_write(r.summary, stdout);
-    if (rc == GR_OK && !o->json) {
-        /* The page's weight: what a reader downloads (its height needs a browser:
-         * mk/report-measure.sh). */
-        printf("%s%s: %zu setups -> %s/index.html (%zu bytes, %.2f MB)\n",
-               r.synthetic ? "SYNTHETIC STAND-IN: " : "", r.title, r.nsetups, r.dest, r.page_bytes,
-               (double)r.page_bytes / 1e6);
-        printf("claims: %zu verdicts, %zu differ from their expectation (gearrig claims)\n",
-               r.nclaims, r.claims_differ);
-    }
-    gr_report_free(&r);
-    gr_session_destroy(ss);
-    return rc;
-}
-
 static const char *
 quoted(const char *path, char *buf, size_t cap)
 {
@@ -136,5 +90,10 @@ cmd_report(int argc, char **argv)
         cli_print_message(in_datadir ? "gearrig report: session of the data dir: "
                                      : "gearrig report: session of the current folder: ",
                           quoted(path = found, said, sizeof said));
-    return run_report(&o, path) == GR_OK ? CLI_EXIT_OK : cli_fail();
+    /* Progress only for a person watching: a log or a pipe gets none. */
+    gr_report_cfg cfg = {.dest = o.out,
+                         .svg = o.svg,
+                         .progress = !o.quiet && isatty(STDERR_FILENO) ? stderr : NULL,
+                         .dense = o.dense};
+    return gr_report_command(path, &cfg, o.json) == GR_OK ? CLI_EXIT_OK : cli_fail();
 }
