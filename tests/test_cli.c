@@ -26,6 +26,65 @@ test_help_goes_to_stdout_and_exits_zero(void **state)
     tu_run_free(&r);
 }
 
+/* The synopsis (the help's first paragraph) is made from each command's option table: every
+ * option the help's option list shows is in it, and so are the options the list leaves out
+ * (sweep's --direction, --lyapunov and --lyapunov-periods), in lines of at most 88 columns. */
+static void
+test_every_synopsis_names_every_option_of_its_list(void **state)
+{
+    (void)state;
+    static const char *const cmds[] = {"geometry", "stiffness", "friction", "design", "analyze",
+                                       "compare",  "claims",    "sweep",    "orbit",  "map",
+                                       "simulate", "report",    "sidecar"};
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+        tu_result r = tu_run(cmds[i], "--help", NULL);
+        assert_int_equal(r.status, 0);
+        const char *end = strstr(r.out, "\n\n");
+        assert_non_null(end);
+        char synopsis[4096];
+        size_t n = (size_t)(end - r.out);
+        assert_true(n < sizeof synopsis);
+        memcpy(synopsis, r.out, n);
+        synopsis[n] = '\0';
+        for (const char *l = synopsis; *l;) {
+            const char *nl = strchr(l, '\n');
+            size_t len = nl ? (size_t)(nl - l) : strlen(l);
+            assert_true(len <= 88);
+            l += len + (nl != NULL);
+        }
+        /* The list's lines: "  LABEL  help"; each --name of a label must be in the synopsis
+         * (a short form "-o, --output DIR" may be there as "-o DIR"). */
+        for (const char *l = end; (l = strstr(l, "\n  -")); l++) {
+            const char *stop = strstr(l + 3, "  ");
+            const char *eol = strchr(l + 1, '\n');
+            if (!stop || (eol && eol < stop))
+                stop = eol ? eol : l + strlen(l);
+            for (const char *p = l; (p = strstr(p, "--")) && p < stop; p += 2) {
+                char name[64];
+                size_t k = strcspn(p, " ,=\n");
+                assert_true(k < sizeof name);
+                memcpy(name, p, k);
+                name[k] = '\0';
+                if (strcmp(name, "--help") == 0 || strcmp(name, "--version") == 0)
+                    continue;
+                /* "-o, --output DIR" is shown as "-o DIR" */
+                char shortf[5] = {'[', '-', l[4], ' ', '\0'};
+                if (l[4] != '-' && strstr(synopsis, shortf))
+                    continue;
+                if (!strstr(synopsis, name))
+                    fail_msg("gearrig %s --help: %s is not in the synopsis", cmds[i], name);
+            }
+        }
+        if (strcmp(cmds[i], "sweep") == 0) {
+            tu_assert_contains(synopsis, "[--direction up|down|both]");
+            tu_assert_contains(synopsis, "[--lyapunov]");
+            tu_assert_contains(synopsis, "[--lyapunov-periods N]");
+            tu_assert_contains(synopsis, "[--journal FILE]"); /* missing from the hand-made one */
+        }
+        tu_run_free(&r);
+    }
+}
+
 static void
 test_version_is_printed(void **state)
 {
@@ -338,6 +397,7 @@ main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help_goes_to_stdout_and_exits_zero),
+        cmocka_unit_test(test_every_synopsis_names_every_option_of_its_list),
         cmocka_unit_test(test_version_is_printed),
         cmocka_unit_test(test_usage_errors_exit_two_with_a_hint),
         cmocka_unit_test(test_missing_config_is_a_runtime_error_naming_it),

@@ -98,9 +98,8 @@ static const cli_command analyze_cmd = {
     CLI_TABLE(analyze_opts),
     .expected = "expected RECORDING.ini",
     .width = 19,
-    .synopsis = "usage: gearrig analyze [OPTIONS] RECORDING.ini\n"
-                "       gearrig analyze [OPTIONS] --csv SUMMARY.csv A.ini B.ini ...\n"
-                "       gearrig analyze --schema\n",
+    .operands = "RECORDING.ini",
+    .forms = "--csv SUMMARY.csv A.ini B.ini ...\n--schema\n",
     .about =
         "Spectra and mesh harmonics of a recording described by its sidecar: periodic Hann\n"
         "window, 8192-point blocks at 4096 Hz (0.5 Hz lines, 3200 shown), 50 % overlap, linear\n"

@@ -39,7 +39,7 @@ static const cli_command claims_cmd = {
     CLI_TABLE(claims_opts),
     .expected = "expected at most one CLAIMS file",
     .width = 17,
-    .synopsis = "usage: gearrig claims [CLAIMS.ini] [--summary FILE] [--json]\n",
+    .operands = "[CLAIMS.ini]",
     .about = "Judge each claim of CLAIMS.ini (default configs/claims.ini here, else in the\n"
              "data dir: `gearrig --help`) on the numbers of a report's summary.json (default:\n"
              "the one the claims file names, read below the current folder when it would be\n"

@@ -31,7 +31,7 @@ static const cli_command compare_cmd = {
     CLI_TABLE(compare_opts),
     .expected = "expected two recording sidecars",
     .width = 10,
-    .synopsis = "usage: gearrig compare SIM.ini TEST.ini [--json]\n",
+    .operands = "SIM.ini TEST.ini",
     .about = "Analyse two recordings of one setup and compare the channels that stand at the\n"
              "same location and direction: RMS over 0-1600 Hz (or the band both rates show),\n"
              "the mesh harmonics 1x-5x, their ratios and differences in dB (20 log10 of the\n"

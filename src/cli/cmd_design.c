@@ -55,9 +55,7 @@ static const cli_command design_cmd = {
     CLI_TABLE(design_opts),
     .expected = "expected one SPEC file",
     .width = 20,
-    .synopsis =
-        "usage: gearrig design SPEC.ini [-o CONFIG.ini] [--plot FRONT.png] [--against CONFIG]\n"
-        "                      [--json]\n",
+    .operands = "SPEC.ini",
     .about =
         "Search the gear pair of least mass that satisfies the conditions a)-e) of a gear\n"
         "with meshing beyond the pitch point (Section 3): a full grid over the spec's ranges,\n"

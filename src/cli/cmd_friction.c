@@ -65,8 +65,7 @@ static const cli_command friction_cmd = {
     CLI_TABLE(friction_opts),
     .expected = "expected one CONFIG file",
     .width = 16,
-    .synopsis = "usage: gearrig friction [--condition ID] [--model NAME|all] [--points N]\n"
-                "                        [--csv FILE] [--json] CONFIG\n",
+    .operands = "CONFIG",
     .about = "Tooth friction along the path of contact of one pair: rolling, sliding and\n"
              "entraining speeds, slide-to-roll ratio, radii of curvature, the pair's normal load\n"
              "(load share of Eq. 2) and maximum Hertzian pressure, the friction coefficient of\n"

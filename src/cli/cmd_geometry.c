@@ -51,8 +51,8 @@ static const cli_command geometry_cmd = {
     CLI_TABLE(geometry_opts),
     .expected = "expected one or more CONFIG files",
     .width = 13,
-    .synopsis = "usage: gearrig geometry [--json] [--csv FILE] CONFIG...\n"
-                "       gearrig geometry --schema\n",
+    .operands = "CONFIG...",
+    .forms = "--schema\n",
     .about = "Derive the geometry of each gear pair: radii, working pressure angle, path of\n"
              "contact (signed mm from the pitch point P, positive the way contact travels with\n"
              "the pinion driving), contact ratio, contact zones, backlash, interference, and the\n"

@@ -26,7 +26,7 @@ typedef struct {
 #define RANGE(nm, fld, lbl, txt)                                                                   \
     {                                                                                              \
         .name = nm, .kind = CLI_REAL, .offset = O(fld), .min = -HUGE_VAL, .max = HUGE_VAL,         \
-        .label = lbl, .help = txt                                                                  \
+        .label = lbl, .help = txt, .flags = CLI_REQUIRED                                           \
     }
 /* The table is kept as written, several fields a line: clang-format would give each
  * field a line of its own. */
@@ -37,13 +37,13 @@ static const cli_option map_opts[] = {
     RANGE("x-from", x_from, "--x-from A", "x range start"),
     RANGE("x-to", x_to, "--x-to B", "x range end (>= A)"),
     {.name = "x-steps", .kind = CLI_INT, .offset = O(x_steps), .min = 1, .max = 1e6,
-     .label = "--x-steps N", .help = "x values"},
+     .label = "--x-steps N", .flags = CLI_REQUIRED, .help = "x values"},
     {.name = "y", .kind = CLI_CHOICE, .offset = O(y), .choices = "static-error|backlash|damping",
-     .label = "--y P", .help = "static-error (e, um), backlash (b / b_c), damping (zeta)"},
+     .label = "--y P", .flags = CLI_REQUIRED, .help = "static-error (e, um), backlash (b / b_c), damping (zeta)"},
     RANGE("y-from", y_from, "--y-from A", "y range start"),
     RANGE("y-to", y_to, "--y-to B", "y range end (>= A)"),
     {.name = "y-steps", .kind = CLI_INT, .offset = O(y_steps), .min = 1, .max = 1e6,
-     .label = "--y-steps M", .help = "y values"},
+     .label = "--y-steps M", .flags = CLI_REQUIRED, .help = "y values"},
     {.name = "transient-periods", .kind = CLI_INT, .offset = O(transient), .min = 1, .max = 1e9,
      .label = "--transient-periods N", .help = "mesh periods discarded first (default 300)"},
     {.name = "sample-periods", .kind = CLI_INT, .offset = O(samples),
@@ -74,11 +74,7 @@ static const cli_command map_cmd = {
     .expected = "expected CONFIG, --x-from/--x-to/--x-steps, --y and "
                 "--y-from/--y-to/--y-steps",
     .width = 24,
-    .synopsis =
-        "usage: gearrig map CONFIG [CONFIG2] [--x speed] --x-from A --x-to B --x-steps N\n"
-        "                   --y static-error|backlash|damping --y-from A --y-to B\n"
-        "                   --y-steps M [--lyapunov] [--floquet] [--threads T] [--csv FILE]\n"
-        "                   [--journal FILE] [--plot FILE.png]\n",
+    .operands = "CONFIG [CONFIG2]",
     .about = "A two-parameter map of the gear model: at each y a speed sweep along Omega (each\n"
              "point continued from its neighbour), the motion class, lambda_max and the Floquet\n"
              "verdict of every grid point as CSV. The rows run in parallel (and over MPI ranks\n"

@@ -31,9 +31,10 @@ typedef struct {
  * field a line of its own. */
 /* clang-format off */
 static const cli_option orbit_opts[] = {
-    {.name = "param", .kind = CLI_STRING, .offset = O(param), .flags = CLI_HIDDEN},
+    {.name = "param", .kind = CLI_STRING, .offset = O(param), .label = "--param P",
+     .flags = CLI_HIDDEN | CLI_REQUIRED},
     {.name = "value", .kind = CLI_REAL, .offset = O(value), .min = -HUGE_VAL, .max = HUGE_VAL,
-     .flags = CLI_HIDDEN},
+     .label = "--value V", .flags = CLI_HIDDEN | CLI_REQUIRED},
     {.name = "transient-periods", .kind = CLI_INT, .offset = O(transient), .min = 0, .max = 1e9,
      .label = "--transient-periods N", .help = "mesh periods discarded first (default 300)"},
     {.name = "omega", .kind = CLI_REAL, .offset = O(omega), .min = -HUGE_VAL, .max = HUGE_VAL,
@@ -63,9 +64,7 @@ static const cli_command orbit_cmd = {
     CLI_TABLE(orbit_opts),
     .expected = "expected CONFIG, --param and --value",
     .width = 23,
-    .synopsis = "usage: gearrig orbit CONFIG --param speed|backlash|damping|bearing-clearance\n"
-                "                     --value V [--omega W] [--transient-periods N] [--periods N]\n"
-                "                     [--per-period M] [-o DIR] [--json]\n",
+    .operands = "CONFIG",
     .about = "The steady motion of the dimensionless gear model at one parameter value: time\n"
              "history, phase portrait, Poincare map and spectrum of the DTE (delta / b_c), as CSV\n"
              "(orbit.csv, poincare.csv, spectrum.csv) and plots (*.png, *.svg) in DIR.\n",

@@ -50,8 +50,7 @@ static const cli_command report_cmd = {
     CLI_TABLE(report_opts),
     .expected = "expected at most one SESSION file",
     .width = 19,
-    .synopsis =
-        "usage: gearrig report [SESSION.ini] [-o DIR] [--json] [--svg] [--dense] [--quiet]\n",
+    .operands = "[SESSION.ini]",
     .about = "Simulate every setup of the session (default configs/cl100.ini here, else in\n"
              "the data dir: `gearrig --help`), analyse its simulated and its test recording\n"
              "alike, compare them, and write DIR (default reports/<session name>, reports/\n"

@@ -42,8 +42,7 @@ static const cli_command sidecar_cmd = {
     CLI_TABLE(sidecar_opts),
     .expected = "expected one recording FILE",
     .width = 24,
-    .synopsis = "usage: gearrig sidecar [-o FILE] [--calibration TABLE] [--group NAME]\n"
-                "                       [--variable NAME] RECORDING\n",
+    .operands = "RECORDING",
     .about = "A sidecar skeleton for a recording (WAV, FLAC, CSV/TXT, TDMS, UFF, MAT) from\n"
              "what its header says: format, rate, channels, their names and units. Lines\n"
              "only you can fill are marked TODO; the sidecar does not load until they are.\n",

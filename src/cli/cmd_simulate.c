@@ -73,8 +73,7 @@ static const cli_command simulate_cmd = {
     CLI_TABLE(simulate_opts),
     .expected = "expected a CONFIG file",
     .width = 19,
-    .synopsis = "usage: gearrig simulate CONFIG [--condition ID] [-o DIR] [--csv FILE] [--json]\n"
-                "                        [--nondimensional] [--rig] [--allow-long] [--quiet]\n",
+    .operands = "CONFIG",
     .about = "Simulate the bearing-cover accelerations of the gear pair of CONFIG under its\n"
              "[condition.ID] (every condition when none is named): the 6-DOF model of Eqs. 9-16\n"
              "past its transient, then 2 s filtered flat to 1600 Hz and decimated to 4096 Hz as a\n"

@@ -62,8 +62,7 @@ static const cli_command stiffness_cmd = {
     CLI_TABLE(stiffness_opts),
     .expected = "expected one CONFIG file",
     .width = 13,
-    .synopsis =
-        "usage: gearrig stiffness [--samples N] [--fourier N] [--csv FILE] [--json] CONFIG\n",
+    .operands = "CONFIG",
     .about = "The time-varying mesh stiffness of a gear pair over one mesh period: each tooth\n"
              "pair's stiffness by the potential-energy method (Hertz, bending, shear, axial\n"
              "compression, gear body after Sainsot et al. 2004), the load shared among the pairs\n"

@@ -42,15 +42,16 @@ typedef struct {
 /* clang-format off */
 static const cli_option sweep_opts[] = {
     {.name = "param", .kind = CLI_STRING, .offset = O(param), .label = "--param P",
+     .flags = CLI_REQUIRED,
      .help = "speed (Omega = w_mesh / w_n), backlash (b / b_c),\n"
              "damping (zeta), bearing-clearance (b_b / b_c); b_c = 10 um"},
     {.name = "from", .kind = CLI_REAL, .offset = O(from), .min = -HUGE_VAL, .max = HUGE_VAL,
-     .label = "--from A --to B",
+     .label = "--from A --to B", .flags = CLI_REQUIRED,
      .help = "the range, A <= B (--direction down sweeps from B to A)"},
     {.name = "to", .kind = CLI_REAL, .offset = O(to), .min = -HUGE_VAL, .max = HUGE_VAL,
      .flags = CLI_HIDDEN},
     {.name = "steps", .kind = CLI_INT, .offset = O(steps), .min = 1, .max = SWEEP_STEPS_MAX,
-     .label = "--steps N", .help = "parameter values, 1 to 1000000"},
+     .label = "--steps N", .flags = CLI_REQUIRED, .help = "parameter values, 1 to 1000000"},
     {.name = "omega", .kind = CLI_REAL, .offset = O(omega), .min = -HUGE_VAL, .max = HUGE_VAL,
      .label = "--omega W", .help = "Omega of the base point (default: [operating] speed_rpm;\n"
                                    "not with --param speed)"},
@@ -113,12 +114,7 @@ static const cli_command sweep_cmd = {
     CLI_TABLE(sweep_opts),
     .expected = "expected CONFIG, --param, --from, --to and --steps",
     .width = 21,
-    .synopsis =
-        "usage: gearrig sweep CONFIG --param speed|backlash|damping|bearing-clearance\n"
-        "                     --from A --to B --steps N [--omega W] [--direction up|down|both]\n"
-        "                     [--transient-periods N] [--sample-periods M] [--lyapunov]\n"
-        "                     [--lyapunov-periods N] [--floquet] [--threads T] [--chains C]\n"
-        "                     [--csv FILE] [--points FILE] [--json] [--allow-failed]\n",
+    .operands = "CONFIG",
     .about = "Bifurcation data of the dimensionless gear model (Eqs. 14-15): for each value of\n"
              "the parameter, the motion after a transient, sampled once per mesh period, its\n"
              "class (period-n up to 16, quasi-periodic, chaotic) and, with --lyapunov, its\n"

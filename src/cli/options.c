@@ -167,12 +167,73 @@ cli_opts_help(const cli_command *c, int width)
     }
 }
 
+/* The option's --name stands as a word in another entry's label ("--from A --to B"). */
+static bool
+shown_by_another(const cli_command *c, const cli_option *o)
+{
+    char flag[64];
+    size_t n = (size_t)snprintf(flag, sizeof flag, "--%s", o->name);
+    for (size_t i = 0; i < c->nopts; i++) {
+        const char *l = c->opts[i].label;
+        for (const char *p = l; &c->opts[i] != o && p && (p = strstr(p, flag)); p += n)
+            if ((p == l || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0'))
+                return true;
+    }
+    return false;
+}
+
+/* The option as the synopsis shows it: "--name VALUE" from its label ("-o DIR" for "-o,
+ * --output DIR"), a choice's words, a flag's long name. */
+static void
+synopsis_word(const cli_option *o, char *buf, size_t cap)
+{
+    static const char *const metavar[] = {[CLI_INT] = "N", [CLI_REAL] = "X", [CLI_STRING] = "S"};
+    const char *label = o->label ? o->label : "";
+    if (o->kind == CLI_FLAG)
+        snprintf(buf, cap, "--%s", o->name);
+    else if (o->short_name && strchr(label, ' '))
+        snprintf(buf, cap, "-%c%s", o->short_name, strrchr(label, ' '));
+    else if (o->kind == CLI_CHOICE)
+        snprintf(buf, cap, "--%s %s", o->name, o->choices);
+    else if (strchr(label, ' '))
+        snprintf(buf, cap, "%s", label);
+    else
+        snprintf(buf, cap, "--%s %s", o->name, metavar[o->kind]);
+}
+
+void
+cli_opts_synopsis(const cli_command *c)
+{
+    int indent = printf("usage: gearrig %s", c->name) + 1, col = indent - 1;
+    if (c->operands)
+        col += printf(" %s", c->operands);
+    for (size_t i = 0; i < c->nopts; i++) {
+        const cli_option *o = &c->opts[i];
+        if (o->kind == CLI_HELP_ONLY || shown_by_another(c, o))
+            continue;
+        char word[160], text[164];
+        synopsis_word(o, word, sizeof word);
+        int len = snprintf(text, sizeof text, (o->flags & CLI_REQUIRED) ? "%s" : "[%s]", word);
+        if (col + 1 + len > 88)
+            col = printf("\n%*s", indent - 1, "") - 1;
+        col += printf(" %s", text);
+    }
+    putchar('\n');
+    for (const char *p = c->forms; p && *p;) {
+        const char *end = strchr(p, '\n');
+        int len = end ? (int)(end - p) : (int)strlen(p);
+        printf("       gearrig %s %.*s\n", c->name, len, p);
+        p += len + (end != NULL);
+    }
+}
+
 int
 cli_usage(const cli_command *c, int status)
 {
     if (status != CLI_EXIT_OK)
         return cli_usage_error(c->name, "%s", c->expected);
-    printf("%s\n%s\n", c->synopsis, c->about);
+    cli_opts_synopsis(c);
+    printf("\n%s\n", c->about);
     cli_opts_help(c, c->width);
     return CLI_EXIT_OK;
 }

@@ -15,9 +15,9 @@
  * `--orders 4294967297` is "--orders must be a whole number from 1 to 16", never 1 order
  * through a cast. An integer may be written as any whole decimal number (1e3 is 1000).
  *
- * To add an option: one entry in the command's table (and its field); the help line comes
- * from the entry. Every subcommand parses through this layer (report and simulate came
- * last): an options struct, a static table with CLI_OPT_JSON/CLI_OPT_CSV for the shared
+ * To add an option: one entry in the command's table (and its field); the synopsis and the
+ * help line come from the entry. Every subcommand parses through this layer (report and simulate
+ * came last): an options struct, a static table with CLI_OPT_JSON/CLI_OPT_CSV for the shared
  * options, a cli_command with its help texts, and cli_opts_parse().
  */
 #ifndef GEARRIG_CLI_OPTIONS_H
@@ -38,6 +38,7 @@ typedef enum {
 #define CLI_MIN_OPEN 1u /* CLI_REAL: min itself is outside the range */
 #define CLI_MAX_OPEN 2u /* CLI_REAL: max itself is outside the range */
 #define CLI_HIDDEN 4u   /* not listed by cli_opts_help (another entry's line covers it) */
+#define CLI_REQUIRED 8u /* shown without brackets in the synopsis (the command checks it) */
 
 typedef struct {
     const char *name; /* long name without "--" */
@@ -71,7 +72,8 @@ typedef struct {
     size_t nopts;
     const char *expected; /* the usage error of wrong operands ("expected one CONFIG file") */
     int width;            /* the option column of the help (cli_opts_help) */
-    const char *synopsis; /* the help's "usage: gearrig NAME ..." lines */
+    const char *operands; /* the synopsis' operands ("CONFIG", "[SESSION.ini]") */
+    const char *forms;    /* other forms of the synopsis, each "...\n" after "gearrig NAME " */
     const char *about;    /* what the command does: the help's paragraphs */
 } cli_command;
 
@@ -79,8 +81,8 @@ typedef struct {
 #define CLI_TABLE(table) .opts = (table), .nopts = sizeof(table) / sizeof((table)[0])
 
 /* The help on stdout for CLI_EXIT_OK (synopsis, about, the option list, each followed by a
- * blank line), else the usage error "gearrig NAME: expected ..." and a hint on stderr;
- * returns status. */
+ * blank line; the synopsis is made from the table by cli_opts_synopsis), else the usage
+ * error "gearrig NAME: expected ..." and a hint on stderr; returns status. */
 int cli_usage(const cli_command *c, int status);
 
 /* Parse argv (argv[0] the subcommand) into the struct at dest. Returns CLI_OPTS_GO with
@@ -88,6 +90,13 @@ int cli_usage(const cli_command *c, int status);
  * --help or --version, CLI_EXIT_USAGE after a misuse (message printed). */
 #define CLI_OPTS_GO (-1)
 int cli_opts_parse(const cli_command *c, int argc, char **argv, void *dest, int *first);
+
+/* The synopsis for --help: "usage: gearrig NAME OPERANDS", then every option of the table in
+ * its order ("[--name VALUE]", without brackets when CLI_REQUIRED; a choice shows its words;
+ * an option whose --name another entry's label shows is left to that one), wrapped at 88
+ * columns under the first option, then the other forms. So the synopsis cannot drift from
+ * the options. */
+void cli_opts_synopsis(const cli_command *c);
 
 /* The option list for --help, one entry a line: "  LABEL" padded to width, then the help
  * (at least two blanks after a long label), continuation lines indented to 2 + width. */
