@@ -76,6 +76,14 @@ bool gr_config_parse_real(const char *text, double *out);
 /* The index of word among choices "a|b|c" (whole words only), or -1. */
 int gr_config_choice_index(const char *choices, const char *word);
 
+/* The value of one key as written (value, cap bytes; "" when absent) and its line (0 when
+ * absent), read without a schema: for telling the kind of a file before loading it with the
+ * schema of that kind (gearrig/sdof.h). A syntax error ends the reading silently (the load
+ * that follows names it); "-" (stdin, which can be read only once) reads as absent. GR_EIO
+ * when the file cannot be opened. */
+int gr_config_peek(const char *path, const char *section, const char *key, char *value, size_t cap,
+                   int *line);
+
 /* The sections of a family ("condition.*") in the order the file gives them: returns how
  * many there are; the first max names go to names[] (they belong to the config). */
 size_t gr_config_family(const gr_config *c, const char *family, const char **names, size_t max);

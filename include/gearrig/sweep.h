@@ -31,6 +31,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 typedef enum {
     GR_SWEEP_UP = 1,   /* from `from` to `to` */
@@ -175,6 +176,16 @@ void gr_sweep_free(gr_sweep *s); /* NULL is a no-op */
  * the system's time_unit. Doubles as %.17g; an exponent or multiplier not computed is an
  * empty field. */
 int gr_sweep_write_csv(const gr_sweep *s, const char *path);
+
+/* The same with more columns after error, for a model with quantities of its own (the SDOF
+ * pair's extremes and time in the gap, sdof_out.h): header (",a,b": the names, each led by
+ * a comma) ends the header line, row() writes each row's fields the same way. */
+typedef struct {
+    const char *header;
+    void (*row)(FILE *f, const gr_sweep_point *pt, void *ctx);
+    void *ctx;
+} gr_sweep_csv_more;
+int gr_sweep_write_csv_more(const gr_sweep *s, const char *path, const gr_sweep_csv_more *more);
 
 /* One row per Poincare sample: the parameter, direction, k, t_<u>, the states (headed by
  * the system's state_names) and the derived outputs (output_names). */

@@ -567,6 +567,55 @@ gr_config_create(const char *path, const gr_key_spec *schema, size_t nkeys)
     return c;
 }
 
+/* ---- one key read without a schema (gr_config_peek) ---- */
+
+typedef struct {
+    FILE *f;
+    const char *section, *key;
+    char *value;
+    size_t cap;
+    int line, lines; /* the key's line; the lines read so far */
+} peek_ctx;
+
+static char *
+peek_reader(char *str, int num, void *stream)
+{
+    peek_ctx *p = stream;
+    if (!fgets(str, num, p->f))
+        return NULL;
+    p->lines++;
+    return str;
+}
+
+static int
+peek_handler(void *user, const char *section, const char *key, const char *value)
+{
+    peek_ctx *p = user;
+    if (p->line == 0 && strcmp(section, p->section) == 0 && strcmp(key, p->key) == 0) {
+        snprintf(p->value, p->cap, "%s", value);
+        p->line = p->lines;
+    }
+    return 1;
+}
+
+int
+gr_config_peek(const char *path, const char *section, const char *key, char *value, size_t cap,
+               int *line)
+{
+    value[0] = '\0';
+    *line = 0;
+    if (strcmp(path, "-") == 0)
+        return GR_OK; /* a stream is read once, by the load that follows */
+    peek_ctx p = {.section = section, .key = key, .value = value, .cap = cap};
+    if (!(p.f = gr_path_open(path, "config")))
+        return gr_error_code();
+    /* a syntax error is the load's to report, with its line; what came before it counts */
+    ini_parse_stream(peek_reader, &p, peek_handler, &p);
+    fclose(p.f);
+    *line = p.line;
+    return GR_OK;
+}
+
 void
 gr_config_destroy(gr_config *c)
 {

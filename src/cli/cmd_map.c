@@ -7,6 +7,7 @@
 #include "gearrig/error.h"
 #include "gearrig/gearmap.h"
 #include "gearrig/map_out.h"
+#include "gearrig/sdof_out.h"
 #include "gearrig/sweep.h"
 
 #include <math.h>
@@ -38,8 +39,9 @@ static const cli_option map_opts[] = {
     RANGE("x-to", x_to, "--x-to B", "x range end (>= A)"),
     {.name = "x-steps", .kind = CLI_INT, .offset = O(x_steps), .min = 1, .max = 1e6,
      .label = "--x-steps N", .help = "x values"},
-    {.name = "y", .kind = CLI_CHOICE, .offset = O(y), .choices = "static-error|backlash|damping",
-     .label = "--y P", .help = "static-error (e, um), backlash (b / b_c), damping (zeta)"},
+    {.name = "y", .kind = CLI_CHOICE, .offset = O(y), .choices = "static-error|backlash|damping|force-amp|stiff-amp",
+     .label = "--y P", .help = "static-error (e, um), backlash (b / b_c), damping (zeta);\n"
+                               "an SDOF config: damping, force-amp (F_a), stiff-amp (k_a)"},
     RANGE("y-from", y_from, "--y-from A", "y range start"),
     RANGE("y-to", y_to, "--y-to B", "y range end (>= A)"),
     {.name = "y-steps", .kind = CLI_INT, .offset = O(y_steps), .min = 1, .max = 1e6,
@@ -76,7 +78,8 @@ static const cli_command map_cmd = {
     .width = 24,
     .synopsis =
         "usage: gearrig map CONFIG [CONFIG2] [--x speed] --x-from A --x-to B --x-steps N\n"
-        "                   --y static-error|backlash|damping --y-from A --y-to B\n"
+        "                   --y static-error|backlash|damping|force-amp|stiff-amp\n"
+        "                   --y-from A --y-to B\n"
         "                   --y-steps M [--lyapunov] [--floquet] [--threads T] [--csv FILE]\n"
         "                   [--journal FILE] [--plot FILE.png]\n",
     .about = "A two-parameter map of the gear model: at each y a speed sweep along Omega (each\n"
@@ -128,9 +131,18 @@ map_main(int argc, char **argv)
                         .threads = (int)o.threads,
                         .csv = o.csv};
     size_t failed = 0;
-    char warning[1024];
-    if (gr_map_out_run(&c, o.plot, &failed, warning, sizeof warning) != GR_OK)
+    char warning[1024] = "";
+    gr_model_kind kind;
+    bool usage = false;
+    if (gr_model_kind_of(c.config, &kind) != GR_OK)
         return cli_fail();
+    if (kind == GR_MODEL_GEAR && o.y > (int)GR_GEARMAP_DAMPING)
+        return cli_usage_error("map", "--y force-amp and stiff-amp are the SDOF model's: '%s'",
+                               c.config);
+    if (kind == GR_MODEL_SDOF
+            ? gr_sdof_out_map(&c, o.plot, &failed, &usage) != GR_OK
+            : gr_map_out_run(&c, o.plot, &failed, warning, sizeof warning) != GR_OK)
+        return usage ? cli_usage_error("map", "%s", gr_error_msg()) : cli_fail();
     if (warning[0])
         cli_warn("%s", warning);
     if (failed) {

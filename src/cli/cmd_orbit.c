@@ -14,6 +14,7 @@
 
 #include "gearrig/error.h"
 #include "gearrig/orbit_out.h"
+#include "gearrig/sdof_out.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -64,12 +65,34 @@ static const cli_command orbit_cmd = {
     .expected = "expected CONFIG, --param and --value",
     .width = 23,
     .synopsis = "usage: gearrig orbit CONFIG --param speed|backlash|damping|bearing-clearance\n"
+                "                     (an SDOF config: --param omega|force-amp|zeta|stiff-amp)\n"
                 "                     --value V [--omega W] [--transient-periods N] [--periods N]\n"
                 "                     [--per-period M] [-o DIR] [--json]\n",
     .about = "The steady motion of the dimensionless gear model at one parameter value: time\n"
              "history, phase portrait, Poincare map and spectrum of the DTE (delta / b_c), as CSV\n"
              "(orbit.csv, poincare.csv, spectrum.csv) and plots (*.png, *.svg) in DIR.\n",
 };
+
+/* An SDOF config (sdof_out.h does the work). */
+static int
+sdof_orbit(const options *o, const char *config)
+{
+    gr_sdof_orbit_opts so = {.config = config,
+                             .param = o->param,
+                             .dir = o->dir,
+                             .value = o->value,
+                             .omega = o->omega,
+                             .transient = o->transient,
+                             .periods = o->periods,
+                             .per_period = o->per,
+                             .json = o->json,
+                             .constant_torque = o->hold_torque,
+                             .out = stdout};
+    bool usage = false;
+    if (gr_sdof_out_orbit(&so, &usage) == GR_OK)
+        return CLI_EXIT_OK;
+    return usage ? cli_usage_error("orbit", "%s", gr_error_msg()) : cli_fail();
+}
 
 int
 cmd_orbit(int argc, char **argv)
@@ -92,6 +115,13 @@ cmd_orbit(int argc, char **argv)
                                "%.0e (about half an hour of the gear model here; poincare.h): "
                                "'%ld'",
                                (double)GR_POINCARE_MAX_PERIODS, o.transient);
+    if (gr_outfile_check_dir(o.dir) != GR_OK)
+        return cli_fail();
+    gr_model_kind kind;
+    if (gr_model_kind_of(argv[first], &kind) != GR_OK)
+        return cli_fail();
+    if (kind == GR_MODEL_SDOF)
+        return sdof_orbit(&o, argv[first]);
     gr_gearsys_param which;
     if (gr_gearsys_param_parse(o.param, &which) != GR_OK)
         return cli_usage_error("orbit", "%s", gr_error_msg());
@@ -100,8 +130,6 @@ cmd_orbit(int argc, char **argv)
                                "--omega sets the base speed; with --param speed, "
                                "--value is Omega: '%g'",
                                o.omega);
-    if (gr_outfile_check_dir(o.dir) != GR_OK)
-        return cli_fail();
     gr_gearsys_model m;
     gr_gearsys_at at;
     if (gr_gearsys_model_load_at(argv[first], which, !o.hold_torque, o.omega, o.value, &m, &at)

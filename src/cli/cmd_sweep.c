@@ -13,6 +13,7 @@
 
 #include "gearrig/error.h"
 #include "gearrig/progress.h"
+#include "gearrig/sdof_out.h"
 #include "gearrig/sweep_out.h"
 
 #include <math.h>
@@ -43,7 +44,9 @@ typedef struct {
 static const cli_option sweep_opts[] = {
     {.name = "param", .kind = CLI_STRING, .offset = O(param), .label = "--param P",
      .help = "speed (Omega = w_mesh / w_n), backlash (b / b_c),\n"
-             "damping (zeta), bearing-clearance (b_b / b_c); b_c = 10 um"},
+             "damping (zeta), bearing-clearance (b_b / b_c); b_c = 10 um;\n"
+             "for an SDOF config ([model] kind = sdof): omega, force-amp,\n"
+             "zeta, stiff-amp"},
     {.name = "from", .kind = CLI_REAL, .offset = O(from), .min = -HUGE_VAL, .max = HUGE_VAL,
      .label = "--from A --to B",
      .help = "the range, A <= B (--direction down sweeps from B to A)"},
@@ -115,6 +118,7 @@ static const cli_command sweep_cmd = {
     .width = 21,
     .synopsis =
         "usage: gearrig sweep CONFIG --param speed|backlash|damping|bearing-clearance\n"
+        "                     (an SDOF config: --param omega|force-amp|zeta|stiff-amp)\n"
         "                     --from A --to B --steps N [--omega W] [--direction up|down|both]\n"
         "                     [--transient-periods N] [--sample-periods M] [--lyapunov]\n"
         "                     [--lyapunov-periods N] [--floquet] [--threads T] [--chains C]\n"
@@ -222,6 +226,31 @@ finish(const options *o, const gr_sweep_out_info *in, const gr_sweep *s, int rc,
     return status;
 }
 
+/* An SDOF config (sdof_out.h does the work): the same options, the SDOF words of --param. */
+static int
+sdof_sweep(const options *o, const char *config, gr_sweep_cfg *cfg)
+{
+    gr_sdof_sweep_opts so = {.config = config,
+                             .param = o->param,
+                             .omega = o->omega,
+                             .csv = o->csv,
+                             .points = o->points,
+                             .journal = o->journal,
+                             .json = o->json,
+                             .constant_torque = o->hold_torque,
+                             .progress = isatty(STDERR_FILENO) ? stderr : NULL,
+                             .out = stdout};
+    gr_sdof_model m;
+    gr_sweep s = {0};
+    gr_sweep_out_info in;
+    bool usage = false;
+    int rc = gr_sdof_out_sweep(&so, cfg, &m, &s, &in, &usage);
+    int st = usage ? cli_usage_error("sweep", "%s", gr_error_msg())
+                   : finish(o, &in, &s, rc, gr_sweep_mpi_rank() == 0);
+    gr_sweep_free(&s);
+    return st;
+}
+
 static int
 sweep_main(int argc, char **argv)
 {
@@ -235,9 +264,6 @@ sweep_main(int argc, char **argv)
     int optend, st = cli_opts_parse(&sweep_cmd, argc, argv, &o, &optend);
     if (st == CLI_OPTS_GO)
         st = check_options(&o, argc - optend);
-    gr_gearsys_param which;
-    if (st == CLI_OPTS_GO && gr_gearsys_param_parse(o.param, &which) != GR_OK)
-        st = cli_usage_error("sweep", "%s", gr_error_msg());
     if (st != CLI_OPTS_GO)
         return st;
     static const gr_sweep_dir directions[] = {GR_SWEEP_UP, GR_SWEEP_DOWN, GR_SWEEP_BOTH};
@@ -258,6 +284,14 @@ sweep_main(int argc, char **argv)
         .continue_from = o.from_transient ? GR_CONTINUE_TRANSIENT : GR_CONTINUE_SAMPLES,
     };
     const char *config = argv[optend];
+    gr_model_kind kind;
+    if (gr_model_kind_of(config, &kind) != GR_OK)
+        return cli_fail();
+    if (kind == GR_MODEL_SDOF)
+        return sdof_sweep(&o, config, &cfg);
+    gr_gearsys_param which;
+    if (gr_gearsys_param_parse(o.param, &which) != GR_OK)
+        return cli_usage_error("sweep", "%s", gr_error_msg());
     gr_gearsys_model m;
     if ((st = open_model(&o, config, which, &cfg, &m)) != CLI_OPTS_GO)
         return st;

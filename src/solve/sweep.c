@@ -915,6 +915,12 @@ finish(gr_outfile *o, const char *path)
 int
 gr_sweep_write_csv(const gr_sweep *s, const char *path)
 {
+    return gr_sweep_write_csv_more(s, path, NULL);
+}
+
+int
+gr_sweep_write_csv_more(const gr_sweep *s, const char *path, const gr_sweep_csv_more *more)
+{
     gr_outfile *o = gr_outfile_open(path);
     if (!o)
         return GR_EIO;
@@ -925,8 +931,8 @@ gr_sweep_write_csv(const gr_sweep *s, const char *path)
             "%s,direction,class,period,lambda_max_per_%s,lambda_max_per_period,"
             "lambda_max_se_per_%s,settled,residual_tol,trend,nu_per_period,sampled_period,"
             "floquet_max_modulus,floquet_modulus_err,floquet_crossing,floquet_verdict,"
-            "floquet_period,forcing_period_%s,error\n",
-            pname, tu, tu, tu);
+            "floquet_period,forcing_period_%s,error%s\n",
+            pname, tu, tu, tu, more ? more->header : "");
     for (size_t k = 0; k < s->count; k++) {
         const gr_sweep_point *pt = &s->pts[k];
         put_double(f, pt->param);
@@ -966,6 +972,8 @@ gr_sweep_write_csv(const gr_sweep *s, const char *path)
         fputc(',', f);
         if (pt->error)
             put_text(f, pt->error);
+        if (more)
+            more->row(f, pt, more->ctx);
         fputc('\n', f);
     }
     return finish(o, path);

@@ -1,0 +1,541 @@
+/* src/report/sdof_out.c: `gearrig sweep`, `orbit` and `map` on the SDOF pair with backlash
+ * (sdof_out.h): the model loaded from its config, run through the sweep engine, its outputs
+ * written. The sweep CSV is the engine's (gr_sweep_write_csv_more) with the SDOF measures
+ * after it; the orbit and the map reuse the engine's sampler and map as the gear model's
+ * commands do, so that a class means the same for both models.
+ */
+#include "gearrig/sdof_out.h"
+
+#include "gearrig/error.h"
+#include "gearrig/json.h"
+#include "gearrig/orbit.h"
+#include "gearrig/orbit_out.h"
+#include "gearrig/outfile.h"
+#include "gearrig/plot.h"
+#include "gearrig/progress.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void
+gr_sdof_out_point_measures(const gr_sweep_point *pt, double out[GR_SDOF_NMEASURE])
+{
+    const gr_poincare *p = &pt->samples;
+    if (!pt->outputs || p->count == 0) {
+        for (int k = 0; k < GR_SDOF_NMEASURE; k++)
+            out[k] = NAN;
+        return;
+    }
+    /* each sample's outputs are the measures over the period that follows it */
+    out[GR_SDOF_X_MIN] = INFINITY;
+    out[GR_SDOF_X_MAX] = -INFINITY;
+    out[GR_SDOF_GAP] = out[GR_SDOF_BACK] = 0.0;
+    for (size_t m = 0; m < p->count; m++) {
+        const double *o = pt->outputs + m * GR_SDOF_NMEASURE;
+        out[GR_SDOF_X_MIN] = fmin(out[GR_SDOF_X_MIN], o[GR_SDOF_X_MIN]);
+        out[GR_SDOF_X_MAX] = fmax(out[GR_SDOF_X_MAX], o[GR_SDOF_X_MAX]);
+        out[GR_SDOF_GAP] += o[GR_SDOF_GAP] / (double)p->count;
+        out[GR_SDOF_BACK] += o[GR_SDOF_BACK] / (double)p->count;
+    }
+}
+
+static void
+csv_more_row(FILE *f, const gr_sweep_point *pt, void *ctx)
+{
+    (void)ctx;
+    double m[GR_SDOF_NMEASURE];
+    gr_sdof_out_point_measures(pt, m);
+    for (int k = 0; k < GR_SDOF_NMEASURE; k++) {
+        fputc(',', f);
+        if (isfinite(m[k]))
+            fprintf(f, "%.17g", m[k]);
+    }
+}
+
+int
+gr_sdof_out_csv(const gr_sweep *s, const char *path)
+{
+    gr_sweep_csv_more more = {.header = ",x_bar_min,x_bar_max,gap_fraction,back_flank_fraction",
+                              .row = csv_more_row};
+    return gr_sweep_write_csv_more(s, path, &more);
+}
+
+/* The base point, one line. */
+static void
+base_text(const gr_sdof *s, char *out, size_t cap)
+{
+    snprintf(out, cap, "base Omega %.4g, zeta %.4g, F_m %.4g, F_a %.4g, k_a %.4g, phi_k %.4g rad",
+             s->omega, s->zeta, s->f_mean, s->f_amp, s->k_amp, s->phi_k);
+}
+
+static void
+sweep_table(FILE *f, const gr_sdof_model *m, const gr_sweep_out_info *in, const gr_sweep *s)
+{
+    char base[256];
+    base_text(&m->s, base, sizeof base);
+    const char *label = gr_sdof_param_label(m->s.param);
+    fprintf(f, "%s: SDOF sweep of %s (%s) from %g to %g, %ld steps; %s\n", in->design, in->param,
+            label, in->from, in->to, in->steps, base);
+    fprintf(f, "%12s %4s %-15s %6s %12s %12s %12s %14s\n", label, "dir", "class", "period",
+            "x_bar_min", "x_bar_max", "gap_fraction", "lambda/period");
+    for (size_t i = 0; i < s->count; i++) {
+        const gr_sweep_point *pt = &s->pts[i];
+        double me[GR_SDOF_NMEASURE];
+        gr_sdof_out_point_measures(pt, me);
+        char lam[32] = "-", lo[32] = "-", hi[32] = "-", gap[32] = "-";
+        if (pt->has_lyap)
+            snprintf(lam, sizeof lam, "%.4g", pt->lyap.per_period);
+        if (isfinite(me[GR_SDOF_X_MIN])) {
+            snprintf(lo, sizeof lo, "%.6f", me[GR_SDOF_X_MIN]);
+            snprintf(hi, sizeof hi, "%.6f", me[GR_SDOF_X_MAX]);
+            snprintf(gap, sizeof gap, "%.6f", me[GR_SDOF_GAP]);
+        }
+        fprintf(f, "%12.6g %4s %-15s %6d %12s %12s %12s %14s%s%s\n", pt->param,
+                pt->direction > 0 ? "up" : "down", gr_poincare_motion_name(pt->cls.motion),
+                pt->cls.period, lo, hi, gap, lam, pt->error ? "  " : "",
+                pt->error ? pt->error : "");
+    }
+}
+
+static void
+json_base(gr_json *root, const gr_sdof_model *m)
+{
+    gr_json_add_string(root, "model", "sdof");
+    gr_json_add_string(root, "design", m->name);
+    gr_json_add_number(root, "omega_base", m->s.omega);
+    gr_json_add_number(root, "zeta_base", m->s.zeta);
+    gr_json_add_number(root, "f_mean", m->s.f_mean);
+    gr_json_add_number(root, "f_amp_base", m->s.f_amp);
+    gr_json_add_number(root, "k_amp_base", m->s.k_amp);
+    gr_json_add_number(root, "phi_k_rad", m->s.phi_k);
+}
+
+static int
+sweep_json(FILE *f, const gr_sdof_model *m, const gr_sweep_out_info *in, const gr_sweep *s)
+{
+    gr_json *root = gr_json_object();
+    json_base(root, m);
+    gr_json_add_string(root, "config", in->config);
+    gr_json_add_string(root, "param", in->param);
+    gr_json_add_string(root, "param_label", gr_sdof_param_label(m->s.param));
+    gr_json_add_string(root, "lyapunov_units",
+                       "per unit of dimensionless time tau = w_n t, and per forcing period");
+    gr_json_add_int(root, "failed", (long)s->failed);
+    gr_json *arr = gr_json_add_array(root, "points");
+    for (size_t i = 0; i < s->count; i++) {
+        const gr_sweep_point *pt = &s->pts[i];
+        double me[GR_SDOF_NMEASURE];
+        gr_sdof_out_point_measures(pt, me);
+        gr_json *o = gr_json_add_object(arr, NULL);
+        gr_json_add_number(o, "param", pt->param);
+        gr_json_add_string(o, "direction", pt->direction > 0 ? "up" : "down");
+        gr_json_add_string(o, "class", gr_poincare_motion_name(pt->cls.motion));
+        gr_json_add_int(o, "period", pt->cls.period);
+        gr_json_add_number(o, "x_bar_min", me[GR_SDOF_X_MIN]);
+        gr_json_add_number(o, "x_bar_max", me[GR_SDOF_X_MAX]);
+        gr_json_add_number(o, "gap_fraction", me[GR_SDOF_GAP]);
+        gr_json_add_number(o, "back_flank_fraction", me[GR_SDOF_BACK]);
+        gr_json_add_number(o, "lambda_max_per_tau", pt->has_lyap ? pt->lyap.per_time : NAN);
+        gr_json_add_number(o, "lambda_max_per_period", pt->has_lyap ? pt->lyap.per_period : NAN);
+        gr_json_add_string(o, "error", pt->error);
+    }
+    int rc = gr_json_write(root, f);
+    gr_json_destroy(root);
+    return rc;
+}
+
+/* The model at its base point for a command: the swept or given parameter's word parsed,
+ * the gear-only option refused, --omega set (usage errors, *usage set). */
+static int
+open_model(const char *config, const char *param, double omega, bool constant_torque,
+           gr_sdof_model *m, bool *usage)
+{
+    gr_sdof_param which;
+    *usage = true;
+    if (constant_torque)
+        return gr_error(GR_EINVAL,
+                        "--constant-torque holds a gear pair's torque; the SDOF model's "
+                        "load is its f_mean: '%s'",
+                        config);
+    if (gr_sdof_param_parse(param, &which) != GR_OK)
+        return GR_EINVAL;
+    if (which == GR_SDOF_OMEGA && !isnan(omega))
+        return gr_error(GR_EINVAL,
+                        "--omega sets the base Omega, which --param omega takes from the "
+                        "sweep or --value: '%g'",
+                        omega);
+    *usage = false;
+    int rc = gr_sdof_model_load(config, which, m);
+    if (rc == GR_OK && !isnan(omega) && (rc = gr_sdof_set(&m->s, GR_SDOF_OMEGA, omega)) != GR_OK)
+        *usage = true;
+    return rc;
+}
+
+int
+gr_sdof_out_sweep(const gr_sdof_sweep_opts *o, gr_sweep_cfg *cfg, gr_sdof_model *mp, gr_sweep *s,
+                  gr_sweep_out_info *in, bool *usage)
+{
+    gr_sdof_model *m = mp;
+    memset(s, 0, sizeof *s);
+    *in = (gr_sweep_out_info){.design = "SDOF",
+                              .config = o->config,
+                              .param = o->param,
+                              .from = cfg->from,
+                              .to = cfg->to,
+                              .steps = cfg->steps};
+    int rc = open_model(o->config, o->param, o->omega, o->constant_torque, m, usage);
+    if (rc != GR_OK)
+        return rc;
+    in->design = m->name;
+    if (gr_sdof_model_check_range(m, cfg) != GR_OK) {
+        *usage = true;
+        return gr_error(GR_EINVAL,
+                        "no value from --from to --to lies in the range of %s (%s): '%g'", o->param,
+                        gr_error_msg(), cfg->from);
+    }
+    if (gr_outfile_check(o->csv) != GR_OK || gr_outfile_check(o->points) != GR_OK
+        || gr_outfile_check(o->journal) != GR_OK)
+        return gr_error_code();
+    double y0[2];
+    gr_sdof_model_start(m, y0);
+    cfg->y0 = y0;
+    gr_progress prog;
+    gr_progress_start(&prog, o->progress, 0.0, 0.0);
+    if (o->progress) {
+        cfg->progress = gr_sweep_out_progress;
+        cfg->progress_ctx = &prog;
+    }
+    gr_sweep_journal *jr = NULL;
+    char jpath[4096];
+    if (o->journal) {
+        if (!(jr = gr_sdof_model_journal_open(m, o->config, o->journal, cfg, jpath, sizeof jpath)))
+            return gr_error_code();
+        if (gr_sweep_journal_resumed(jr) && o->progress)
+            fprintf(o->progress, "gearrig: sweep: %zu points resumed from %s\n",
+                    gr_sweep_journal_resumed(jr), jpath);
+    }
+    rc = gr_sweep_run(&m->sys, &m->s, cfg, s);
+    cfg->y0 = NULL;
+    cfg->progress = NULL;
+    int jrc = gr_sweep_journal_close(jr);
+    bool writer = gr_sweep_mpi_rank() == 0;
+    if (rc == GR_OK && writer && o->csv)
+        rc = gr_sdof_out_csv(s, o->csv);
+    if (rc == GR_OK && writer && o->points)
+        rc = gr_sweep_write_points_csv(s, o->points);
+    if (rc == GR_OK && jrc != GR_OK)
+        rc = jrc;
+    bool on_stdout = o->json || gr_outfile_is_stdout(o->csv) || gr_outfile_is_stdout(o->points);
+    if (rc == GR_OK && writer && o->json)
+        rc = sweep_json(o->out, m, in, s);
+    else if (rc == GR_OK && writer && !on_stdout)
+        sweep_table(o->out, m, in, s);
+    return rc;
+}
+
+/* ---- orbit ---- */
+
+typedef struct {
+    gr_orbit *o;
+    double *pk; /* nper x 2: the Poincare samples */
+    size_t i;
+} sampler;
+
+static int
+on_sample(double tau, const double *y, void *ctx)
+{
+    sampler *s = ctx;
+    gr_orbit *o = s->o;
+    if (s->i >= o->n)
+        return gr_error(GR_EINVAL, "more samples than the record holds: '%zu'", s->i);
+    o->tau[s->i] = tau;
+    o->dte[s->i] = y[0];
+    o->rate[s->i] = y[1];
+    if (s->i % o->per_period == 0)
+        memcpy(s->pk + 2 * (s->i / o->per_period), y, 2 * sizeof *y);
+    s->i++;
+    return GR_OK;
+}
+
+static int
+orbit_csvs(const char *dir, const gr_orbit *o, const double *pk, const double *order,
+           const double *spec, size_t nbins)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/orbit.csv", dir);
+    gr_outfile *f = gr_outfile_open(path);
+    if (!f)
+        return GR_EIO;
+    fprintf(gr_outfile_stream(f), "tau,x_bar,x_bar_dot\n");
+    for (size_t i = 0; i < o->n; i++)
+        fprintf(gr_outfile_stream(f), "%.17g,%.17g,%.17g\n", o->tau[i], o->dte[i], o->rate[i]);
+    int rc = gr_outfile_commit(f);
+    snprintf(path, sizeof path, "%s/poincare.csv", dir);
+    if (rc == GR_OK && !(f = gr_outfile_open(path)))
+        rc = GR_EIO;
+    if (rc == GR_OK) {
+        fprintf(gr_outfile_stream(f), "k,x_bar,x_bar_dot\n");
+        for (size_t k = 0; k < o->nper; k++)
+            fprintf(gr_outfile_stream(f), "%zu,%.17g,%.17g\n", k, pk[2 * k], pk[2 * k + 1]);
+        rc = gr_outfile_commit(f);
+    }
+    snprintf(path, sizeof path, "%s/spectrum.csv", dir);
+    if (rc == GR_OK && !(f = gr_outfile_open(path)))
+        rc = GR_EIO;
+    if (rc == GR_OK) {
+        fprintf(gr_outfile_stream(f), "mesh_order,x_bar_amp_peak\n");
+        for (size_t k = 0; k < nbins; k++)
+            fprintf(gr_outfile_stream(f), "%.17g,%.17g\n", order[k], spec[k]);
+        rc = gr_outfile_commit(f);
+    }
+    return rc;
+}
+
+static int
+plot_one(const char *dir, const char *name, const gr_plot_cfg *c, const gr_plot_series *s, size_t n)
+{
+    char png[4096], svg[4096];
+    snprintf(png, sizeof png, "%s/%s.png", dir, name);
+    snprintf(svg, sizeof svg, "%s/%s.svg", dir, name);
+    return gr_plot_lines(png, svg, c, s, n);
+}
+
+/* The figures of the gear orbit's kinds: the last 8 periods, the phase portrait with the
+ * Poincare points, the Poincare map, the spectrum to order 4 (floored at 1e-12). */
+static int
+orbit_plots(const char *dir, const char *title, const gr_orbit *o, const double *pk,
+            const double *order, const double *spec, size_t nbins)
+{
+    size_t per = o->per_period, show = o->n < 8 * per ? o->n : 8 * per;
+    gr_plot_series hist = {o->tau + (o->n - show), o->dte + (o->n - show), show, "x", false};
+    gr_plot_cfg c = {.title = title,
+                     .xlabel = "dimensionless time tau = w_n t",
+                     .ylabel = "x / (half backlash)",
+                     .xmin = NAN,
+                     .xmax = NAN,
+                     .ymin = NAN,
+                     .ymax = NAN};
+    int rc = plot_one(dir, "time", &c, &hist, 1);
+    double *px = malloc(o->nper * sizeof *px), *py = malloc(o->nper * sizeof *py);
+    double *sp = malloc(nbins * sizeof *sp);
+    if (rc == GR_OK && (!px || !py || !sp))
+        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", "orbit");
+    if (rc == GR_OK) {
+        for (size_t k = 0; k < o->nper; k++) {
+            px[k] = pk[2 * k];
+            py[k] = pk[2 * k + 1];
+        }
+        gr_plot_series pmap[2] = {{o->dte, o->rate, o->n, "trajectory", false},
+                                  {px, py, o->nper, "Poincare points", true}};
+        c.xlabel = "x / (half backlash)";
+        c.ylabel = "dx / d tau";
+        rc = plot_one(dir, "phase", &c, pmap, 2);
+        if (rc == GR_OK && o->nper >= 2)
+            rc = plot_one(dir, "poincare", &c, pmap + 1, 1);
+    }
+    if (rc == GR_OK) {
+        for (size_t k = 0; k < nbins; k++)
+            sp[k] = fmax(spec[k], 1e-12);
+        gr_plot_series s = {order, sp, nbins, "x spectrum", false};
+        c.xlabel = "frequency / excitation frequency";
+        c.ylabel = "x amplitude, peak [half backlash]";
+        c.logy = true;
+        c.xmin = 0.0;
+        c.xmax = 4.0;
+        rc = plot_one(dir, "spectrum", &c, &s, 1);
+    }
+    free(px);
+    free(py);
+    free(sp);
+    return rc;
+}
+
+static int
+orbit_summary(const gr_sdof_orbit_opts *op, const gr_sdof_model *m, const char *title,
+              const gr_orbit *o, const gr_class *cls, const double *me)
+{
+    FILE *f = op->out;
+    if (!op->json) {
+        fprintf(f,
+                "%s: %s, period %d; x_bar %.6f to %.6f, in the gap %.4f, on the back flank "
+                "%.4f of %ld periods -> %s/\n",
+                title, gr_poincare_motion_name(cls->motion), cls->period, me[GR_SDOF_X_MIN],
+                me[GR_SDOF_X_MAX], me[GR_SDOF_GAP], me[GR_SDOF_BACK], op->periods, op->dir);
+        return GR_OK;
+    }
+    gr_json *root = gr_json_object();
+    json_base(root, m);
+    gr_json_add_string(root, "param", op->param);
+    gr_json_add_number(root, "value", op->value);
+    gr_json_add_number(root, "omega", m->s.omega);
+    gr_json_add_string(root, "class", gr_poincare_motion_name(cls->motion));
+    gr_json_add_int(root, "period", cls->period);
+    gr_json_add_number(root, "x_bar_min", me[GR_SDOF_X_MIN]);
+    gr_json_add_number(root, "x_bar_max", me[GR_SDOF_X_MAX]);
+    gr_json_add_number(root, "gap_fraction", me[GR_SDOF_GAP]);
+    gr_json_add_number(root, "back_flank_fraction", me[GR_SDOF_BACK]);
+    gr_json_add_int(root, "periods", op->periods);
+    gr_json_add_int(root, "samples", (long)o->n);
+    gr_json_add_string(root, "output", op->dir);
+    int rc = gr_json_write(root, f);
+    gr_json_destroy(root);
+    return rc;
+}
+
+int
+gr_sdof_out_orbit(const gr_sdof_orbit_opts *op, bool *usage)
+{
+    gr_sdof_model m;
+    int rc = open_model(op->config, op->param, op->omega, op->constant_torque, &m, usage);
+    if (rc != GR_OK)
+        return rc;
+    if ((rc = gr_sdof_set(&m.s, m.s.param, op->value)) != GR_OK) {
+        *usage = true;
+        return gr_error(rc, "--value: %s", gr_error_msg());
+    }
+    gr_orbit o = {.n = (size_t)(op->periods * op->per_period),
+                  .per_period = (size_t)op->per_period,
+                  .nper = (size_t)op->periods};
+    o.tau = malloc(o.n * sizeof(double));
+    o.dte = malloc(o.n * sizeof(double));
+    o.rate = malloc(o.n * sizeof(double));
+    double *pk = malloc(2 * o.nper * sizeof *pk), *spec = NULL, *order = NULL;
+    size_t nbins = 0;
+    if (!o.tau || !o.dte || !o.rate || !pk)
+        rc = gr_error(GR_ENOMEM, "out of memory for %zu samples: '%s'", o.n, "orbit");
+    double y0[2];
+    gr_sdof_model_start(&m, y0);
+    gr_poincare_cfg pc = {.transient_periods = op->transient, .sample_periods = op->periods};
+    if (rc == GR_OK)
+        rc = gr_poincare_cfg_check(&pc);
+    gr_flow *f = rc == GR_OK ? gr_poincare_flow_create(&m.sys, &m.s, 0.0, y0) : NULL;
+    if (rc == GR_OK && !f)
+        rc = GR_ESOLVER;
+    sampler sm = {&o, pk, 0};
+    gr_poincare_dense dense = {.per_period = op->per_period, .sample = on_sample, .ctx = &sm};
+    gr_poincare pts = {0};
+    gr_class cls = {0};
+    double T = gr_poincare_system_period(&m.sys, &m.s), me[GR_SDOF_NMEASURE];
+    if (rc == GR_OK)
+        rc = gr_poincare_run_dense(f, T, &pc, &dense, &pts);
+    if (rc == GR_OK)
+        rc = gr_poincare_classify(&pts, &m.sys, &pc, NAN, NAN, &cls);
+    /* the measures over the recorded periods, from the first Poincare sample */
+    if (rc == GR_OK)
+        rc = gr_sdof_measure(&m.s, pts.t_first, pts.pts, (double)op->periods * T, me);
+    char title[256];
+    if (m.s.param == GR_SDOF_OMEGA)
+        snprintf(title, sizeof title, "%s, Omega = %g", m.name, op->value);
+    else
+        snprintf(title, sizeof title, "%s, %s = %g (Omega %.4g)", m.name,
+                 gr_sdof_param_label(m.s.param), op->value, m.s.omega);
+    if (rc == GR_OK)
+        rc = gr_orbit_out_spectrum(&o, &spec, &order, &nbins);
+    if (rc == GR_OK)
+        rc = orbit_csvs(op->dir, &o, pk, order, spec, nbins);
+    if (rc == GR_OK)
+        rc = orbit_plots(op->dir, title, &o, pk, order, spec, nbins);
+    if (rc == GR_OK)
+        rc = orbit_summary(op, &m, title, &o, &cls, me);
+    gr_poincare_free(&pts);
+    gr_poincare_flow_destroy(f);
+    free(spec);
+    free(order);
+    free(pk);
+    gr_orbit_free(&o);
+    return rc;
+}
+
+/* ---- map ---- */
+
+static int
+set_y(void *user, double y, void *ctx)
+{
+    gr_sdof *s = user;
+    return gr_sdof_set(s, *(const gr_sdof_param *)ctx, y);
+}
+
+int
+gr_sdof_out_map(const gr_gearmap_cfg *c, const char *plot, size_t *failed, bool *usage)
+{
+    static const char *const y_words[] = {"static-error", "backlash", "damping", "force-amp",
+                                          "stiff-amp"};
+    *usage = true;
+    *failed = 0;
+    int y = (int)c->y;
+    if (y < 0 || y > GR_SDOF_MAP_Y_STIFF_AMP)
+        return gr_error(GR_EINVAL, "unknown map y: '%d'", y);
+    if (y == GR_GEARMAP_STATIC_ERROR || y == GR_GEARMAP_BACKLASH)
+        return gr_error(GR_EINVAL,
+                        "--y %s is a gear pair's; the SDOF model maps damping (zeta), "
+                        "force-amp (F_a) or stiff-amp (k_a): '%s'",
+                        y_words[y], y_words[y]);
+    if (c->config2)
+        return gr_error(GR_EINVAL, "a second config maps a second gear design, not an SDOF: '%s'",
+                        c->config2);
+    if (c->hold_torque)
+        return gr_error(GR_EINVAL, "--constant-torque holds a gear pair's torque: '%s'", c->config);
+    if (plot)
+        return gr_error(GR_EINVAL, "--plot draws gear maps only so far: '%s'", plot);
+    *usage = false;
+    gr_sdof_model m;
+    int rc = gr_sdof_model_load(c->config, GR_SDOF_OMEGA, &m);
+    if (rc != GR_OK)
+        return rc;
+    gr_sdof_param which = y == GR_GEARMAP_DAMPING        ? GR_SDOF_ZETA
+                          : y == GR_SDOF_MAP_Y_FORCE_AMP ? GR_SDOF_FORCE_AMP
+                                                         : GR_SDOF_STIFF_AMP;
+    double y0[2];
+    gr_sdof_model_start(&m, y0);
+    gr_sweep_map_cfg mc = {
+        .x = {.from = c->x_from,
+              .to = c->x_to,
+              .steps = c->x_steps,
+              .direction = GR_SWEEP_UP,
+              .chains = 1,
+              .poincare = {.transient_periods = c->transient_periods ? c->transient_periods : 300,
+                           .sample_periods = c->sample_periods ? c->sample_periods : 100},
+              .lyapunov = c->lyapunov,
+              .floquet = c->floquet,
+              .y0 = y0},
+        .y_from = c->y_from,
+        .y_to = c->y_to,
+        .y_steps = c->y_steps,
+        .set_y = set_y,
+        .set_y_ctx = &which,
+        .y_name = gr_sdof_param_label(which),
+        .threads = c->threads};
+    if (gr_sdof_model_check_range(&m, &mc.x) != GR_OK) {
+        *usage = true;
+        return gr_error(GR_EINVAL, "no Omega from --x-from to --x-to lies in (0, 100) (%s): '%g'",
+                        gr_error_msg(), c->x_from);
+    }
+    gr_sweep_journal *jr = NULL;
+    if (c->journal) {
+        char tag[1024], path[4200];
+        if ((rc = gr_sdof_model_tag(&m, c->config, tag, sizeof tag)) != GR_OK)
+            return rc;
+        if (gr_sweep_mpi_size() > 1)
+            snprintf(path, sizeof path, "%s.%d", c->journal, gr_sweep_mpi_rank());
+        else
+            snprintf(path, sizeof path, "%s", c->journal);
+        mc.x.journal_tag = tag;
+        jr = gr_sweep_map_journal_open(path, &m.sys, &mc);
+        mc.x.journal_tag = NULL;
+        if (!jr)
+            return gr_error_code();
+    }
+    gr_sweep_map map = {0};
+    rc = gr_sweep_map_run(&m.sys, &m.s, &mc, &map);
+    int jrc = gr_sweep_journal_close(jr);
+    if (rc == GR_OK && jrc != GR_OK)
+        rc = jrc;
+    if (rc == GR_OK) {
+        *failed = gr_sweep_map_failed(&map);
+        if (gr_sweep_mpi_rank() == 0)
+            rc = gr_sweep_map_write_csv(&map, c->csv);
+    }
+    gr_sweep_map_free(&map);
+    return rc;
+}
