@@ -14,6 +14,7 @@
 #include "gearrig/error.h"
 #include "gearrig/gearset.h"
 #include "gearrig/geometry_out.h"
+#include "gearrig/sdof.h"
 
 #include <stddef.h>
 #include <stdio.h>
@@ -41,8 +42,8 @@ static const cli_option geometry_opts[] = {
     {.name = "schema",
      .kind = CLI_FLAG,
      .offset = offsetof(options, schema),
-     .help = "list every key a gear config may hold, with units and ranges (alone:\n"
-             "no CONFIG, --json or --csv)"},
+     .help = "list every key a gear config (and an SDOF config) may hold, with\n"
+             "units, ranges and defaults (alone: no CONFIG, --json or --csv)"},
     {.kind = CLI_HELP_ONLY, .label = "--help", .help = "this help"},
     {.kind = CLI_HELP_ONLY, .label = "--version", .help = "the program's version"},
 };
@@ -81,6 +82,8 @@ cmd_geometry(int argc, char **argv)
                                    : json       ? "--json"
                                                 : "--csv");
         gr_geometry_out_schema(stdout);
+        fputs("\nAn SDOF config ([model] kind = sdof; sweep, orbit, map):\n", stdout);
+        gr_sdof_schema_write(stdout);
         return gr_outfile_flush_stdout() == GR_OK ? CLI_EXIT_OK : cli_fail();
     }
     size_t n = (size_t)(argc - first);

@@ -50,7 +50,9 @@ gr_sdof_schema_write(FILE *f)
 {
     for (size_t i = 0; i < NSCHEMA; i++) {
         const gr_key_spec *k = &schema[i];
-        fprintf(f, "[%s] %-10s %-8s", k->section, k->key, k->flags & REQ ? "required" : "optional");
+        char sec[32];
+        snprintf(sec, sizeof sec, "[%s]", k->section);
+        fprintf(f, "%-12s %-10s %-8s", sec, k->key, k->flags & REQ ? "required" : "optional");
         if (k->type == GR_KEY_CHOICE)
             fprintf(f, " %-22s", k->choices);
         else if (k->type == GR_KEY_REAL) {
