@@ -600,40 +600,61 @@ unpack_point(const gr_system *sys, gr_sweep_point *pt, pack *p)
     return GR_OK;
 }
 
+/* Broadcast one point from owner to every rank; with_floquet adds the Floquet part, which a
+ * map row computes inside its own sweep. Every rank takes part in every broadcast, even one
+ * that cannot store the point (then *rc becomes GR_ENOMEM and the point is dropped). Returns
+ * 1 on every rank when the owner could not pack it. */
+static int
+bcast_point(const gr_system *sys, gr_sweep_point *pt, int owner, bool with_floquet, int *rc)
+{
+    const int rank = gr_sweep_mpi_rank();
+    pack p = {0};
+    unsigned long long len = 0;
+    int bad = 0;
+    if (rank == owner) {
+        bad = pack_point(sys, pt, &p) != GR_OK;
+        if (with_floquet && !bad)
+            bad = put(&p, &pt->has_floquet, sizeof pt->has_floquet) != GR_OK
+                  || put(&p, &pt->floquet, sizeof pt->floquet) != GR_OK
+                  || put(&p, &pt->sampled_period, sizeof pt->sampled_period) != GR_OK;
+        len = p.len;
+    }
+    MPI_Bcast(&bad, 1, MPI_INT, owner, MPI_COMM_WORLD);
+    if (bad) {
+        free(p.b);
+        return 1;
+    }
+    MPI_Bcast(&len, 1, MPI_UNSIGNED_LONG_LONG, owner, MPI_COMM_WORLD);
+    if (rank != owner && !(p.b = malloc(len ? len : 1)))
+        *rc = GR_ENOMEM;
+    unsigned char dummy = 0;
+    MPI_Bcast(p.b ? p.b : &dummy, p.b ? (int)len : 0, MPI_BYTE, owner, MPI_COMM_WORLD);
+    /* a receiving map rank without its row's layout (no y_end) has nowhere to put it */
+    if (rank != owner && p.b && *rc == GR_OK && pt->y_end) {
+        p.len = len;
+        *rc = unpack_point(sys, pt, &p);
+        if (with_floquet) {
+            get(&p, &pt->has_floquet, sizeof pt->has_floquet);
+            get(&p, &pt->floquet, sizeof pt->floquet);
+            get(&p, &pt->sampled_period, sizeof pt->sampled_period);
+        }
+    }
+    free(p.b);
+    return 0;
+}
+
 /* Broadcast each point from the rank that computed it, in point order. */
 static int
 share_points(gr_sweep *out, size_t chains, size_t steps, int ranks)
 {
-    const int rank = gr_sweep_mpi_rank();
     int rc = GR_OK;
     for (size_t k = 0; k < out->count; k++) {
         size_t d = k / steps, pos = k % steps, b = 0;
         while ((b + 1) * steps / chains <= pos)
             b++;
         int owner = (int)((d * chains + b) % (size_t)ranks);
-        pack p = {0};
-        unsigned long long len = 0;
-        int bad = 0;
-        if (rank == owner) {
-            bad = pack_point(out->sys, &out->pts[k], &p) != GR_OK;
-            len = p.len;
-        }
-        MPI_Bcast(&bad, 1, MPI_INT, owner, MPI_COMM_WORLD);
-        if (bad) {
-            free(p.b);
+        if (bcast_point(out->sys, &out->pts[k], owner, false, &rc))
             return gr_error(GR_ENOMEM, "out of memory packing sweep point %zu: '%s'", k, "MPI");
-        }
-        MPI_Bcast(&len, 1, MPI_UNSIGNED_LONG_LONG, owner, MPI_COMM_WORLD);
-        if (rank != owner && !(p.b = malloc(len ? len : 1)))
-            rc = GR_ENOMEM;
-        /* every rank takes part in every broadcast, even one that cannot store it */
-        unsigned char dummy = 0;
-        MPI_Bcast(p.b ? p.b : &dummy, p.b ? (int)len : 0, MPI_BYTE, owner, MPI_COMM_WORLD);
-        if (rank != owner && p.b && rc == GR_OK) {
-            p.len = len;
-            rc = unpack_point(out->sys, &out->pts[k], &p);
-        }
-        free(p.b);
     }
     return rc == GR_OK ? GR_OK
                        : gr_error(GR_ENOMEM, "out of memory receiving sweep points: '%s'", "MPI");
@@ -641,9 +662,8 @@ share_points(gr_sweep *out, size_t chains, size_t steps, int ranks)
 
 static int row_layout(const gr_system *sys, const gr_sweep_cfg *x, gr_sweep *r);
 
-/* A map's rows from the ranks that computed them (row j on rank j % ranks) to every rank:
- * each point as share_points sends it, and the Floquet part, which a map row computes
- * inside its own sweep. */
+/* A map's rows from the ranks that computed them (row j on rank j % ranks) to every rank,
+ * point by point with their Floquet parts. */
 static int
 share_rows(const gr_system *sys, const gr_sweep_map_cfg *cfg, gr_sweep_map *out, int ranks)
 {
@@ -661,36 +681,9 @@ share_rows(const gr_system *sys, const gr_sweep_map_cfg *cfg, gr_sweep_map *out,
         if (bad)
             return gr_error(GR_ENOMEM, "a map row could not be computed on rank %d: '%zu'", owner,
                             j);
-        for (size_t k = 0; k < r->count; k++) {
-            gr_sweep_point *pt = &r->pts[k];
-            pack p = {0};
-            unsigned long long len = 0;
-            if (rank == owner) {
-                bad = pack_point(sys, pt, &p) != GR_OK
-                      || put(&p, &pt->has_floquet, sizeof pt->has_floquet) != GR_OK
-                      || put(&p, &pt->floquet, sizeof pt->floquet) != GR_OK
-                      || put(&p, &pt->sampled_period, sizeof pt->sampled_period) != GR_OK;
-                len = p.len;
-            }
-            MPI_Bcast(&bad, 1, MPI_INT, owner, MPI_COMM_WORLD);
-            if (bad) {
-                free(p.b);
+        for (size_t k = 0; k < r->count; k++)
+            if (bcast_point(sys, &r->pts[k], owner, true, &rc))
                 return gr_error(GR_ENOMEM, "out of memory packing map row %zu: '%s'", j, "MPI");
-            }
-            MPI_Bcast(&len, 1, MPI_UNSIGNED_LONG_LONG, owner, MPI_COMM_WORLD);
-            if (rank != owner && !(p.b = malloc(len ? len : 1)))
-                rc = GR_ENOMEM;
-            unsigned char dummy = 0;
-            MPI_Bcast(p.b ? p.b : &dummy, p.b ? (int)len : 0, MPI_BYTE, owner, MPI_COMM_WORLD);
-            if (rank != owner && p.b && rc == GR_OK && pt->y_end) {
-                p.len = len;
-                rc = unpack_point(sys, pt, &p);
-                get(&p, &pt->has_floquet, sizeof pt->has_floquet);
-                get(&p, &pt->floquet, sizeof pt->floquet);
-                get(&p, &pt->sampled_period, sizeof pt->sampled_period);
-            }
-            free(p.b);
-        }
         if (rank != owner)
             for (size_t k = 0; k < r->count; k++)
                 r->failed += r->pts[k].status != GR_OK;
