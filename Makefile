@@ -199,6 +199,7 @@ mpi-check: all
 
 bench: all
 	@GR_DEPS_ROLES='build bench' sh mk/check-deps.sh --install $(CC)
+	@! command -v mpicc >/dev/null || $(MAKE) --no-print-directory MPI=1 >/dev/null
 	@LIBS='$(LIBS)' sh mk/bench.sh
 
 same-bytes:

@@ -679,6 +679,36 @@ mp=$(awk -v a="$mw1" -v b="$mw2" -v ca="$mc1" -v cb="$mc2" -v same="$same" 'BEGI
 echo "map 40 x 20 of the GMBP: $mp"
 row "map 40 x 20 (800 x (300 + 100))" "$mp" "" "" "set here: < 40 s on 2 threads, >= 90 %, identical"
 
+# section: the sweep across MPI ranks (issue 19, "Scale beyond one machine"): 96 points of
+# Omega 0.5-3 (300 + 100 periods, 4 continuation chains, one thread a rank) by the MPI build
+# (build/mpi/gearrig, made by `make bench` when mpicc is there) under mpirun -np 1, 2 and 4;
+# on 2 cores 4 ranks are oversubscribed (--oversubscribe), so their efficiency T1 / (4 T4)
+# can reach 50 % at best. Every run's table must be the 1-rank one byte for byte.
+MPIPROG=build/mpi/gearrig
+if [ -x "$MPIPROG" ] && command -v mpirun >/dev/null 2>&1; then
+    mroot=
+    [ "$(id -u)" = 0 ] && mroot=--allow-run-as-root
+    for np in 1 2 4; do
+        timed "$tmp/mpi$np.t" env OMP_WAIT_POLICY=passive mpirun $mroot --oversubscribe \
+            -np "$np" "$MPIPROG" sweep configs/gmbp.ini --param speed --from 0.5 --to 3 \
+            --steps 96 --transient-periods 300 --sample-periods 100 --chains 4 \
+            --continue-from-transient --threads 1 --csv "$tmp/mpi-$np.csv" >/dev/null 2>&1 || true
+    done
+    read -r pw1 _ <"$tmp/mpi1.t"
+    read -r pw2 _ <"$tmp/mpi2.t"
+    read -r pw4 _ <"$tmp/mpi4.t"
+    same=byte-identical
+    cmp -s "$tmp/mpi-1.csv" "$tmp/mpi-2.csv" && cmp -s "$tmp/mpi-1.csv" "$tmp/mpi-4.csv" || same=differ
+    mpi=$(awk -v a="$pw1" -v b="$pw2" -v c="$pw4" -v same="$same" 'BEGIN {
+        printf "1 rank %.1f s, 2 ranks %.1f s (%.0f %% eff.), 4 ranks %.1f s (%.0f %%, oversubscribed), %s",
+               a, b, 100 * a / (2 * b), c, 100 * a / (4 * c), same }')
+else
+    mpi="not run: no MPI build (mpicc and mpirun: make deps)"
+fi
+echo "mpi sweep: 96 points x (300 + 100), 4 chains: $mpi"
+row "sweep over MPI ranks, 96 points, 4 chains" "$mpi" "" "linear in cores" \
+    "set here: >= 90 % on 2 ranks, identical"
+
 # ---- the speed table: every row the sections above added, in one piece ----
 echo
 echo "the speed table (issue 19, and the other issues' speed goals; measured in this run;"
