@@ -709,6 +709,16 @@ echo "mpi sweep: 96 points x (300 + 100), 4 chains: $mpi"
 row "sweep over MPI ranks, 96 points, 4 chains" "$mpi" "" "linear in cores" \
     "set here: >= 90 % on 2 ranks, identical"
 
+# section: the SDOF backlash pair (issue 15, docs/sweeps.md): a 200-point sweep of Omega
+# 0.5-2.5 of configs/sdof-ks.ini, 300 + 100 periods, two chains on 2 threads, the measures
+# (extremes, time in the gap) over every sampled period included. No goal is stated for it.
+timed "$tmp/sdof.t" "$GEARRIG" sweep configs/sdof-ks.ini --param omega --from 0.5 --to 2.5 \
+    --steps 200 --threads 2 --csv "$tmp/sdof.csv" >/dev/null
+read -r sw su ss _ <"$tmp/sdof.t"
+sdof=$(awk -v w="$sw" -v u="$su" -v s="$ss" 'BEGIN { printf "%.1f s wall, %.1f s CPU", w, u + s }')
+echo "sdof sweep: 200 points x (300 + 100) periods on 2 threads: $sdof"
+row "SDOF sweep, 200 points, 2 threads" "$sdof" "" "" "none stated"
+
 # ---- the speed table: every row the sections above added, in one piece ----
 echo
 echo "the speed table (issue 19, and the other issues' speed goals; measured in this run;"
