@@ -206,6 +206,28 @@ test_energy_balances_over_a_period_with_impacts(void **state)
     gr_poincare_flow_destroy(f);
 }
 
+/* No load, no damping, no excitation: from x = 0 at x' = 1/2 the pair flies through the gap
+ * (x'' = 0) to x = 1 in tau = 2, rides the drive flank for half a cycle (x - 1 = sin(tau) / 2,
+ * tau in [0, pi]), flies back across the whole gap (4), rides the back flank (pi) and returns
+ * to x = 0 (2): over 8 + 2 pi the gap holds 8, each flank pi, and x spans -1.5 to 1.5. */
+static void
+test_measures_time_the_gap_and_the_flanks_of_a_free_impact_cycle(void **state)
+{
+    (void)state;
+    gr_sdof s = {.omega = 1.0};
+    gr_system sys;
+    gr_sdof_init(&s, &ode, &sys);
+    double y0[2] = {0.0, 0.5}, m[GR_SDOF_NMEASURE];
+    const double span = 8.0 + 2.0 * GR_PI;
+    assert_int_equal(gr_sdof_measure(&s, 0.0, y0, span, m), GR_OK);
+    /* the roots are located to about 1e-12 in tau; the extremes at x' = 0 to rtol */
+    tu_assert_near(m[GR_SDOF_GAP], 8.0 / span, 1e-9);
+    tu_assert_near(m[GR_SDOF_BACK], GR_PI / span, 1e-9);
+    tu_assert_near(m[GR_SDOF_X_MAX], 1.5, 1e-9);
+    tu_assert_near(m[GR_SDOF_X_MIN], -1.5, 1e-9);
+    assert_int_equal(gr_sdof_measure(&s, 0.0, y0, 0.0, m), GR_EINVAL);
+}
+
 static void
 test_bad_parameters_are_refused(void **state)
 {
@@ -227,6 +249,7 @@ main(void)
         cmocka_unit_test(test_linear_limit_matches_the_closed_form_response_and_multipliers),
         cmocka_unit_test(test_flanks_separate_just_above_the_impact_threshold),
         cmocka_unit_test(test_energy_balances_over_a_period_with_impacts),
+        cmocka_unit_test(test_measures_time_the_gap_and_the_flanks_of_a_free_impact_cycle),
         cmocka_unit_test(test_bad_parameters_are_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
