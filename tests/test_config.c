@@ -285,6 +285,28 @@ test_the_number_and_choice_readers_take_only_whole_words(void **state)
     assert_int_equal(gr_config_choice_index("peak|rms|psd", ""), -1);
 }
 
+/* gr_config_peek: one key without a schema, its line counted from the file's first. */
+static void
+test_peek_reads_one_key_and_its_line_without_a_schema(void **state)
+{
+    fixture *f = *state;
+    char v[32];
+    int line = -1;
+    tu_write(f->path, "; comment\n[pinion]\nteeth = 7\n\n[model]\nkind = sdof ; note\n");
+    assert_int_equal(gr_config_peek(f->path, "model", "kind", v, sizeof v, &line), GR_OK);
+    assert_string_equal(v, "sdof");
+    assert_int_equal(line, 6);
+    assert_int_equal(gr_config_peek(f->path, "model", "name", v, sizeof v, &line), GR_OK);
+    assert_string_equal(v, "");
+    assert_int_equal(line, 0);
+    /* binary bytes end the reading: nothing found, no error (the load names it) */
+    tu_write(f->path, "[model]\n\x01kind = sdof\n");
+    assert_int_equal(gr_config_peek(f->path, "model", "kind", v, sizeof v, &line), GR_OK);
+    assert_int_equal(line, 0);
+    assert_int_equal(
+        gr_config_peek(tu_path(f->dir, "absent.ini"), "model", "kind", v, sizeof v, &line), GR_EIO);
+}
+
 int
 main(void)
 {
@@ -311,6 +333,7 @@ main(void)
         T(test_binary_file_is_refused),
         T(test_missing_file_is_an_io_error_naming_it),
         T(test_loading_never_modifies_the_file),
+        T(test_peek_reads_one_key_and_its_line_without_a_schema),
         cmocka_unit_test(test_the_number_and_choice_readers_take_only_whole_words),
     };
     return cmocka_run_group_tests_name("config", tests, NULL, NULL);

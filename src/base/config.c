@@ -581,8 +581,19 @@ static char *
 peek_reader(char *str, int num, void *stream)
 {
     peek_ctx *p = stream;
-    if (!fgets(str, num, p->f))
+    int n = 0, ch = EOF;
+    while (n < num - 1 && (ch = getc(p->f)) != EOF) {
+        unsigned char u = (unsigned char)ch;
+        /* no text file: the load that follows says so; reading on would only take time */
+        if (u == '\0' || (u < 0x20 && u != '\t' && u != '\r' && u != '\n') || u == 0x7f)
+            return NULL;
+        str[n++] = (char)ch;
+        if (ch == '\n')
+            break;
+    }
+    if (n == 0)
         return NULL;
+    str[n] = '\0';
     p->lines++;
     return str;
 }
