@@ -408,6 +408,47 @@ test_mesh_frequency_is_z1_n1_over_60_for_both_designs(void **state)
     gr_mesh_destroy(m);
 }
 
+/* Where a pair's contact passes the pitch point, the friction force -lambda mu F_j is the
+ * only term whose sign flips. Xu's EHL law carries |SR|^1.036, so the force goes to zero at P
+ * from both sides and the right-hand side does not jump (the simulation need not restart
+ * there); Coulomb's constant mu0 jumps by 2 mu0 F_j. Checked on the OSG (its path straddles
+ * P, in single contact there): the friction force just before and just after P, a millionth
+ * of a mesh period away, against its value a twentieth of a period away. */
+static void
+test_friction_jumps_at_the_pitch_point_with_coulomb_not_with_ehl(void **state)
+{
+    (void)state;
+    static gr_gearset osg;
+    gr_dyn_params p;
+    gr_mesh *m;
+    assert_int_equal(gr_gearset_load("configs/osg.ini", &osg), GR_OK);
+    assert_int_equal(gr_dynamics_params_from_gearset(&osg, "1", &p, &m), GR_OK);
+    assert_int_equal(p.friction_model, GR_FRICTION_EHL);
+    double t_mesh = 2.0 * GR_PI / p.w_mesh_rad_s;
+    double cross = -p.geom.path_start_m / p.geom.base_pitch_m;
+    double t_p = (3.0 + cross - floor(cross)) * t_mesh, eps = 1e-6 * t_mesh;
+    double y[GR_DYN_NSTATE];
+    gr_dynamics_static_state(&p, y);
+    double jump[2], away[2];
+    for (int model = 0; model < 2; model++) {
+        p.friction_model = model == 0 ? GR_FRICTION_EHL : GR_FRICTION_COULOMB;
+        gr_dyn_out before, after, far;
+        gr_dynamics_evaluate(&p, t_p - eps, y, &before);
+        gr_dynamics_evaluate(&p, t_p + eps, y, &after);
+        gr_dynamics_evaluate(&p, t_p - 0.05 * t_mesh, y, &far);
+        assert_int_equal(before.pairs_loaded, 1);
+        jump[model] = fabs(after.friction_force_n - before.friction_force_n);
+        away[model] = fabs(far.friction_force_n);
+        assert_true(away[model] > 0.0);
+        assert_true(gr_dynamics_jumps_at_pitch_point(&p) == (model == 1));
+    }
+    assert_true(jump[0] < 1e-3 * away[0]); /* EHL: continuous */
+    assert_true(jump[1] > 1.5 * away[1]);  /* Coulomb: from +mu0 F to -mu0 F */
+    p.friction_on = false;
+    assert_false(gr_dynamics_jumps_at_pitch_point(&p));
+    gr_mesh_destroy(m);
+}
+
 static void
 test_solver_failure_names_time_and_state(void **state)
 {
@@ -441,6 +482,7 @@ main(void)
         T(test_smoothed_and_exact_dead_zones_give_the_same_static_answer),
         T(test_mesh_frequency_is_z1_n1_over_60_for_both_designs),
         T(test_solver_failure_names_time_and_state),
+        T(test_friction_jumps_at_the_pitch_point_with_coulomb_not_with_ehl),
     };
     return cmocka_run_group_tests_name("dynamics", tests, NULL, NULL);
 }

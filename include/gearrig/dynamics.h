@@ -146,6 +146,14 @@ void gr_dynamics_static_state(const gr_dyn_params *p, double *y);
  * leaving, a pair crossing the pitch point); returns how many (at most max). */
 size_t gr_dynamics_switch_fractions(const gr_dyn_params *p, double *s, size_t max);
 
+/* Whether the right-hand side jumps where a pair's contact passes the pitch point P: only
+ * through the friction force -lambda mu F_j, whose sign lambda flips there. With friction off,
+ * or with the EHL law (Xu's mu carries |SR|^b3, b3 = 1.036, so mu F_j goes to 0 at P from both
+ * sides, continuous with its first derivative), nothing jumps; with Coulomb, Buckingham
+ * (0.05 at zero sliding) and Benedict & Kelly (floored) it does. A caller that restarts its
+ * integrator at switches need not restart at P when this is false. */
+bool gr_dynamics_jumps_at_pitch_point(const gr_dyn_params *p);
+
 /* The period of the steady response [s]: the mesh period, or with eccentricities the
  * hunting period z2 / gcd(z1, z2) pinion revolutions, after which every excitation repeats. */
 double gr_dynamics_response_period(const gr_dyn_params *p);

@@ -426,6 +426,12 @@ gr_dynamics_switch_fractions(const gr_dyn_params *p, double *s, size_t max)
     return out;
 }
 
+bool
+gr_dynamics_jumps_at_pitch_point(const gr_dyn_params *p)
+{
+    return p->friction_on && p->k_const_N_per_m <= 0.0 && p->friction_model != GR_FRICTION_EHL;
+}
+
 static long
 gcd_long(long a, long b)
 {

@@ -70,6 +70,30 @@ rhs_left(double t, const double *y, double *ydot, void *user)
                                   : gr_dynamics_rhs(te, y, ydot, (void *)(uintptr_t)r->p);
 }
 
+/* A restart costs about 20-50 steps (the climb from order 1 back to 5, docs/performance.md);
+ * where a pair passes P the right-hand side does not jump unless friction makes it
+ * (gr_dynamics_jumps_at_pitch_point), so that phase is no switch then: the solver steps
+ * across it on its error control. The phase is the one gr_dynamics_switch_fractions puts
+ * last, -path_start / p_b (mod 1). */
+static void
+drop_pitch_point_switch(const gr_dyn_params *p, run *r)
+{
+    const gr_pair_geom *g = &p->geom;
+    if (gr_dynamics_jumps_at_pitch_point(p) || !(g->path_start_m < 0.0 && g->path_end_m > 0.0))
+        return;
+    double cross = -g->path_start_m / g->base_pitch_m;
+    cross -= floor(cross);
+    double leave = (g->path_end_m - g->path_start_m) / g->base_pitch_m;
+    leave -= floor(leave);
+    if (fabs(cross) < 1e-12 || fabs(cross - leave) < 1e-12)
+        return; /* P where a pair enters or leaves: that switch stays */
+    size_t out = 0;
+    for (size_t i = 0; i < r->nswitch; i++)
+        if (!(fabs(r->switches[i] - cross) < 1e-12))
+            r->switches[out++] = r->switches[i];
+    r->nswitch = out;
+}
+
 static double
 next_switch(const run *r, double t)
 {
@@ -422,6 +446,7 @@ gr_simulate(const gr_dyn_params *p, const gr_sim_cfg *cfg, gr_sim_result *out)
     r.nswitch = gr_dynamics_switch_fractions(p, r.switches, MAX_SWITCHES);
     if (p->k_const_N_per_m > 0.0)
         r.nswitch = 0; /* a constant stiffness has nothing to switch */
+    drop_pitch_point_switch(p, &r);
     gr_dynamics_static_state(p, r.y);
     memcpy(r.y_static, r.y, sizeof r.y_static);
     double y_max = 0.0;
