@@ -313,6 +313,61 @@ test_step_stops_at_a_root_and_restarts(void **state)
     gr_ode_destroy(o);
 }
 
+/* gr_ode_step watches the roots itself (ode.c: CVODE's rootfinding is off while it steps):
+ * the dead-zone oscillator again, stepped, its maxima (velocity falling through zero) one
+ * closed-form period apart and its boundary crossings four a period; then gr_ode_advance,
+ * which hands the roots back to CVODE, finds the next maximum a period later still. */
+static void
+test_stepping_finds_the_dead_zone_roots_at_the_closed_form_period(void **state)
+{
+    (void)state;
+    deadzone d = {.b = 1e-5};
+    const double amp = 2e-5;
+    const double y0[2] = {d.b + amp, 0.0};
+    gr_ode_cfg cfg = tight(GR_ODE_ADAMS);
+    cfg.atol = 1e-16;
+    gr_ode *o = gr_ode_create(2, deadzone_rhs, &d, &cfg, 0.0, y0);
+    assert_non_null(o);
+    assert_int_equal(gr_ode_set_roots(o, 3, deadzone_roots), GR_OK);
+    const double period = 2.0 * GR_PI / W + 4.0 * d.b / (amp * W);
+    double y[2], t = 0.0, last_max = 0.0;
+    int maxima = 0, boundary_crossings = 0, steps = 0;
+    while (maxima < 5) {
+        bool root;
+        assert_int_equal(gr_ode_step(o, 1.0, &t, y, &root), GR_OK);
+        steps++;
+        if (!root)
+            continue;
+        const int *r = gr_ode_roots_found(o);
+        if (r[0] || r[1])
+            boundary_crossings++;
+        if (r[2] == -1) {
+            if (maxima > 0 && fabs(t - last_max - period) > 1e-8 * period)
+                fail_msg("period %.12g s, closed form %.12g s", t - last_max, period);
+            tu_assert_near(y[0], d.b + amp, 1e-7 * amp);
+            last_max = t;
+            maxima++;
+        }
+        if (r[2] == 1) /* a minimum: x at -(b + amp) */
+            tu_assert_near(y[0], -(d.b + amp), 1e-7 * amp);
+    }
+    assert_int_equal(boundary_crossings, 4 * 5); /* five periods from the release at a maximum */
+    assert_true(steps > 100); /* it stepped between the roots, not from root to root */
+    for (;;) {
+        bool root;
+        assert_int_equal(gr_ode_advance(o, 1.0, &t, y, &root), GR_OK);
+        assert_true(root);
+        if (gr_ode_roots_found(o)[2] == -1)
+            break;
+    }
+    if (fabs(t - last_max - period) > 1e-8 * period)
+        fail_msg("period after gr_ode_advance %.12g s, closed form %.12g s", t - last_max, period);
+    gr_ode_stats st;
+    gr_ode_get_stats(o, &st);
+    assert_true(st.root_evals >= steps);
+    gr_ode_destroy(o);
+}
+
 int
 main(void)
 {
@@ -327,6 +382,7 @@ main(void)
         cmocka_unit_test(test_vector_kernels_match_the_serial_ones_bit_for_bit),
         cmocka_unit_test(test_step_and_dense_output_follow_the_cosine),
         cmocka_unit_test(test_step_stops_at_a_root_and_restarts),
+        cmocka_unit_test(test_stepping_finds_the_dead_zone_roots_at_the_closed_form_period),
     };
     return cmocka_run_group_tests_name("ode", tests, NULL, NULL);
 }

@@ -82,7 +82,10 @@ int gr_ode_advance_to(gr_ode *o, double tout, double tstop, double *t, double *y
  * output between steps with gr_ode_state_at() instead of stopping at every output time. On
  * GR_OK, *t is the time reached (tstop when the step got there) and y the state; *root (may
  * be NULL) tells whether a root ended the step at *t. The state of the step's interval
- * stays readable until the next call, which first restarts at a root (order 1). */
+ * stays readable until the next call, which first restarts at a root (order 1). The roots
+ * are watched by ode.c itself while it steps (CVODE's own rootfinding, unoptimised in Debian,
+ * cost 8.6 % of a simulation); the first gr_ode_advance() after gr_ode_step() hands them
+ * back to CVODE, which restarts the solver there (order 1) to set them up. */
 int gr_ode_step(gr_ode *o, double tstop, double *t, double *y, bool *root);
 
 /* The state at t within the last step (its interpolating polynomial, CVodeGetDky), into y

@@ -50,6 +50,16 @@ struct gr_ode {
     size_t nroots;
     int *roots;
     double t;
+    /* Roots while gr_ode_step steps (see watch_roots): g at the start of the step (g_lo),
+     * at its end (g_hi) and inside it (g_mid); a component that was exactly 0 at a restart
+     * is not watched until it leaves 0 (a contact at rest), as CVODE does. */
+    bool own_roots;
+    bool g_lo_valid;
+    double *g_lo, *g_hi, *g_mid;
+    bool *g_active;
+    long own_root_evals;   /* since the last (re)initialisation */
+    long nge_kept;         /* CVODE's root evaluations before it stopped watching */
+    long nge_base;         /* CVODE's count of them when it (re)started watching */
     bool restart_due;      /* gr_ode_step stopped at a root: restart there before stepping */
     gr_ode_stats done;     /* statistics of the runs before the last (re)initialisation */
     char cvmsg[512];       /* CVODE's last error message */
@@ -581,8 +591,9 @@ read_stats(const gr_ode *o, gr_ode_stats *into)
         into->err_test_fails += v;
     if (CVodeGetNumNonlinSolvConvFails(o->cv, &v) == CV_SUCCESS)
         into->conv_fails += v;
-    if (o->nroots && CVodeGetNumGEvals(o->cv, &v) == CV_SUCCESS)
-        into->root_evals += v;
+    if (o->nroots && !o->own_roots && CVodeGetNumGEvals(o->cv, &v) == CV_SUCCESS)
+        into->root_evals += v - o->nge_base;
+    into->root_evals += o->own_root_evals + o->nge_kept;
 }
 
 static int
@@ -690,18 +701,29 @@ int
 gr_ode_set_roots(gr_ode *o, size_t nroots, gr_ode_root_fn g)
 {
     free(o->roots);
+    free(o->g_lo);
+    free(o->g_active);
     o->roots = NULL;
+    o->g_lo = o->g_hi = o->g_mid = NULL;
+    o->g_active = NULL;
     o->nroots = 0;
     o->g = NULL;
+    o->own_roots = o->g_lo_valid = false;
     if (nroots && !g)
         return gr_error(GR_EINVAL, "root functions missing for %zu roots: '%s'", nroots, "roots");
     if (nroots) {
         o->roots = calloc(nroots, sizeof *o->roots);
-        if (!o->roots)
+        o->g_lo = calloc(3 * nroots, sizeof *o->g_lo);
+        o->g_active = calloc(nroots, sizeof *o->g_active);
+        if (!o->roots || !o->g_lo || !o->g_active)
             return gr_error(GR_ENOMEM, "out of memory for %zu roots: '%s'", nroots, "roots");
+        o->g_hi = o->g_lo + nroots;
+        o->g_mid = o->g_hi + nroots;
     }
     o->nroots = nroots;
     o->g = g;
+    long v = 0;
+    o->nge_base = CVodeGetNumGEvals(o->cv, &v) == CV_SUCCESS ? v : 0;
     int rc =
         check(o, CVodeRootInit(o->cv, (int)nroots, nroots ? root_thunk : NULL), "CVodeRootInit");
     /* A root function that starts at exactly zero is normal here (a contact at rest). */
@@ -714,12 +736,164 @@ int
 gr_ode_reinit(gr_ode *o, double t, const double *y)
 {
     read_stats(o, &o->done);
+    o->own_root_evals = o->nge_kept = 0; /* now in o->done */
     o->done.reinits++;
     o->restart_due = false;
+    o->g_lo_valid = false;
     if (y != N_VGetArrayPointer(o->y)) /* gr_ode_step restarts from the state it holds */
         memcpy(N_VGetArrayPointer(o->y), y, o->n * sizeof *y);
     o->t = t;
-    return check(o, CVodeReInit(o->cv, t, o->y), "CVodeReInit");
+    int rc = check(o, CVodeReInit(o->cv, t, o->y), "CVodeReInit");
+    long v = 0;
+    if (o->nroots && CVodeGetNumGEvals(o->cv, &v) == CV_SUCCESS)
+        o->nge_base = v;
+    return rc;
+}
+
+/* ---- roots watched by gr_ode_step itself ----
+ *
+ * CVODE looks for roots after every step, in code that Debian builds without optimisation:
+ * 8.6 % of the instructions of a `simulate` run went to it (cvRcheck3 and cvRootfind with 10
+ * root functions), for a record in which no root is ever crossed. gr_ode_step therefore
+ * switches CVODE's rootfinding off and does the same work compiled here: g at the end of
+ * each step against g at its start, and only where a watched component changed sign (or
+ * reached 0), the earliest crossing located on the step's interpolant (CVodeGetDky) by the
+ * Illinois variant of the secant method, to CVODE's tolerance 100 u (|t| + |h|). As with
+ * CVODE, the step then ends at the right end of the final bracket, where the sign has
+ * changed, so that the restart there does not find the same root again. The steps are the
+ * ones CVODE takes either way (rootfinding never changes them); gr_ode_advance() hands the
+ * roots back to CVODE. */
+
+static int
+eval_roots(gr_ode *o, double t, double *y, double *g)
+{
+    o->own_root_evals++;
+    return o->g(t, y, g, o->user) == 0
+               ? GR_OK
+               : gr_error(GR_ESOLVER, "a root function failed at %s = %.9g: '%s'",
+                          o->time_name ? o->time_name : "t", t, "roots");
+}
+
+/* CVODE's rootfinding on (for gr_ode_advance) or off (gr_ode_step watches the roots). */
+static int
+cvode_watches_roots(gr_ode *o, bool on)
+{
+    if (!o->nroots || on == !o->own_roots)
+        return GR_OK;
+    int rc;
+    long v = 0;
+    if (on) {
+        /* CVODE initialises its root values only at its first step: restart (at order 1)
+         * from where gr_ode_step left off. Not needed by simulate, which steps last. */
+        o->own_roots = false;
+        rc = check(o, CVodeRootInit(o->cv, (int)o->nroots, root_thunk), "CVodeRootInit");
+        if (rc == GR_OK)
+            rc = check(o, CVodeSetNoInactiveRootWarn(o->cv), "CVodeSetNoInactiveRootWarn");
+        if (rc == GR_OK && CVodeGetNumGEvals(o->cv, &v) == CV_SUCCESS)
+            o->nge_base = v;
+        if (rc == GR_OK)
+            rc = gr_ode_reinit(o, o->t, N_VGetArrayPointer(o->y));
+    } else {
+        if (CVodeGetNumGEvals(o->cv, &v) == CV_SUCCESS)
+            o->nge_kept += v - o->nge_base;
+        rc = check(o, CVodeRootInit(o->cv, 0, NULL), "CVodeRootInit");
+        o->own_roots = true;
+        o->g_lo_valid = false;
+    }
+    return rc;
+}
+
+/* Does a watched component change sign from g_lo to g (or reach 0)? */
+static bool
+any_crossing(const gr_ode *o, const double *g)
+{
+    for (size_t i = 0; i < o->nroots; i++)
+        if (o->g_active[i] && (g[i] == 0.0 || (g[i] < 0.0) != (o->g_lo[i] < 0.0)))
+            return true;
+    return false;
+}
+
+/* After a step from t_lo to *t (the state in o->y): look for a root in (t_lo, *t]. With
+ * one, *t becomes its time, o->y the interpolated state there, *flag CV_ROOT_RETURN and
+ * o->roots its directions. */
+static int
+watch_roots(gr_ode *o, double t_lo, realtype *t, int *flag)
+{
+    size_t n = o->nroots;
+    double tb = *t;
+    int rc = eval_roots(o, tb, N_VGetArrayPointer(o->y), o->g_hi);
+    if (rc != GR_OK)
+        return rc;
+    if (!any_crossing(o, o->g_hi)) {
+        for (size_t i = 0; i < n; i++) {
+            o->g_active[i] = o->g_active[i] || o->g_hi[i] != 0.0;
+            o->g_lo[i] = o->g_hi[i];
+            o->roots[i] = 0;
+        }
+        return GR_OK;
+    }
+    /* Bracket [ta, tb]: no sign change from g_lo at ta, one at tb. ga/gb: the values at
+     * the bracket's ends (g_lo is kept as the reference side). */
+    realtype h = 0.0;
+    (void)CVodeGetLastStep(o->cv, &h);
+    const double ttol = (fabs(tb) + fabs(h)) * 100.0 * 2.220446049250313e-16;
+    double ta = t_lo, *gb = o->g_hi, *gm = o->g_mid;
+    double ga_scale = 1.0, gb_scale = 1.0;
+    int last_side = 0;
+    double *ga = malloc(n * sizeof *ga);
+    if (!ga)
+        return gr_error(GR_ENOMEM, "out of memory for %zu roots: '%s'", n, "roots");
+    memcpy(ga, o->g_lo, n * sizeof *ga);
+    double *ym = N_VGetArrayPointer(o->dky);
+    for (int it = 0; tb - ta > ttol && it < 200; it++) {
+        /* The earliest secant estimate over the components that cross in the bracket
+         * (Illinois: the end kept twice in a row has its values halved in the estimate). */
+        double tm = tb;
+        for (size_t i = 0; i < n; i++) {
+            if (!o->g_active[i] || !(gb[i] == 0.0 || (gb[i] < 0.0) != (ga[i] < 0.0)))
+                continue;
+            double fa = ga_scale * ga[i], fb = gb_scale * gb[i];
+            double ti = fb == fa ? tb : tb - fb * (tb - ta) / (fb - fa);
+            tm = fmin(tm, ti);
+        }
+        if (it % 4 == 3) /* every fourth try a bisection, whatever the estimates */
+            tm = 0.5 * (ta + tb);
+        tm = fmin(fmax(tm, ta + 0.5 * ttol), tb - 0.5 * ttol);
+        int fl = CVodeGetDky(o->cv, tm, 0, o->dky);
+        if (fl < 0 || (rc = eval_roots(o, tm, ym, gm)) != GR_OK) {
+            free(ga);
+            return rc != GR_OK ? rc
+                               : gr_error(GR_ESOLVER, "root search outside the last step: '%s'",
+                                          "CVodeGetDky");
+        }
+        if (any_crossing(o, gm)) { /* the crossing is in [ta, tm] */
+            tb = tm;
+            memcpy(gb, gm, n * sizeof *gb);
+            gb_scale = 1.0;
+            ga_scale = last_side == 1 ? 0.5 * ga_scale : 1.0;
+            last_side = 1;
+        } else {
+            ta = tm;
+            memcpy(ga, gm, n * sizeof *ga);
+            ga_scale = 1.0;
+            gb_scale = last_side == -1 ? 0.5 * gb_scale : 1.0;
+            last_side = -1;
+        }
+    }
+    free(ga);
+    for (size_t i = 0; i < n; i++)
+        o->roots[i] = o->g_active[i] && (gb[i] == 0.0 || (gb[i] < 0.0) != (o->g_lo[i] < 0.0))
+                          ? (o->g_lo[i] < 0.0 ? 1 : -1)
+                          : 0;
+    if (tb != *t) { /* the state at the root, from the step's interpolant */
+        int fl = CVodeGetDky(o->cv, tb, 0, o->y);
+        if (fl < 0)
+            return gr_error(GR_ESOLVER, "the state at the root is outside the last step: '%s'",
+                            "CVodeGetDky");
+    }
+    *t = tb;
+    *flag = CV_ROOT_RETURN;
+    return GR_OK;
 }
 
 int
@@ -746,7 +920,9 @@ gr_ode_advance_to(gr_ode *o, double tout, double tstop, double *t, double *y, bo
         *t = o->t = tout;
         return GR_OK;
     }
-    int rc = check(o, CVodeSetStopTime(o->cv, tstop), "CVodeSetStopTime");
+    int rc = cvode_watches_roots(o, true);
+    if (rc == GR_OK)
+        rc = check(o, CVodeSetStopTime(o->cv, tstop), "CVodeSetStopTime");
     if (rc != GR_OK)
         return rc;
     realtype tret = o->t;
@@ -797,16 +973,29 @@ gr_ode_step(gr_ode *o, double tstop, double *t, double *y, bool *root)
                         "stop time %.17g s is not after the current time %.17g s: "
                         "'%s'",
                         tstop, o->t, "gr_ode_step");
-    int rc = check(o, CVodeSetStopTime(o->cv, tstop), "CVodeSetStopTime");
+    int rc = cvode_watches_roots(o, false);
+    if (rc == GR_OK)
+        rc = check(o, CVodeSetStopTime(o->cv, tstop), "CVodeSetStopTime");
     if (rc != GR_OK)
         return rc;
-    realtype tret = o->t;
+    if (o->nroots && !o->g_lo_valid) { /* the roots at the start: after a (re)start */
+        if ((rc = eval_roots(o, o->t, N_VGetArrayPointer(o->y), o->g_lo)) != GR_OK)
+            return rc;
+        for (size_t i = 0; i < o->nroots; i++)
+            o->g_active[i] = o->g_lo[i] != 0.0;
+        o->g_lo_valid = true;
+    }
+    realtype tret = o->t, t_lo = o->t;
     o->cvmsg[0] = '\0';
     /* CVODE takes its step towards a target beyond the stop time, which bounds it. */
     int flag = CVode(o->cv, tstop, o->y, &tret, CV_ONE_STEP);
+    if (flag >= 0 && o->nroots)
+        rc = watch_roots(o, t_lo, &tret, &flag);
     memcpy(y, N_VGetArrayPointer(o->y), o->n * sizeof *y);
     *t = tret;
     o->t = tret;
+    if (rc != GR_OK)
+        return rc;
     if (flag < 0) {
         char name[64];
         flag_name(flag, name, sizeof name);
@@ -814,7 +1003,12 @@ gr_ode_step(gr_ode *o, double tstop, double *t, double *y, bool *root)
                         o->time_name ? o->time_name : "t", tret, o->time_name ? "" : " s", name,
                         o->cvmsg[0] ? ": " : "", o->cvmsg, "CVode");
     }
-    if (flag == CV_ROOT_RETURN) {
+    if (flag == CV_ROOT_RETURN && o->own_roots) { /* watch_roots filled o->roots */
+        o->done.roots_found++;
+        o->restart_due = true;
+        if (root)
+            *root = true;
+    } else if (flag == CV_ROOT_RETURN) {
         rc = check(o, CVodeGetRootInfo(o->cv, o->roots), "CVodeGetRootInfo");
         if (rc != GR_OK)
             return rc;
@@ -877,5 +1071,7 @@ gr_ode_destroy(gr_ode *o)
     CVodeFree(&o->cv);
     SUNContext_Free(&o->ctx);
     free(o->roots);
+    free(o->g_lo);
+    free(o->g_active);
     free(o);
 }
