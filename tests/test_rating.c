@@ -11,6 +11,8 @@
  *   implementation prints for its test case (hanslhansl/din3990 on GitHub, tests/test_1.py:
  *   m 4, z 19/104, x 0.5/0.15, rack h_aP 1, h_fP 1.25, rho_fP 0.25; DIN 3990 method B shares
  *   ISO 6336-3's fillet formulas). That is a second computation, not a published example;
+ * - the contact factors (eps_alpha, Z_H, Z_eps, M1, M2, Z_B, Z_D, sigma_H0) and K_Fbeta of the
+ *   same case against the same program's printed values (tests/data/rating/PROVENANCE.md);
  * - the load scaling, sigma_F ~ T and sigma_H ~ sqrt(T), and the refusals.
  */
 #include "testutil.h"
@@ -204,6 +206,47 @@ test_tip_loaded_form_factors_match_an_independent_implementation(void **state)
     }
 }
 
+/* The same independent program's case rated for contact (its printed log, 6 and more
+ * figures; tests/data/rating/PROVENANCE.md): P 55 kW at 980 rpm, F_t = 14103.42 N on the
+ * reference circle (T1 = 535.930 N*m), b = 48.64 mm. It prints eps_alpha 1.5363236,
+ * Z_H 2.3959407, Z_eps 0.9062149, M_1 1.0055470, M_2 0.8835590, Z_B = M_1, Z_D = 1 (P on the
+ * path: both clamped at 1), and sigma_H0 = 875.38274 MPa with DIN's rounded Z_E = 189.8;
+ * with its K_Hbeta = 1.1064273 (h = 9 mm, b/h = 5.404), K_Fbeta = 1.0864854. These come
+ * from DIN 3990's closed forms (Z_H from the angles, M from the tip diameters), not from the
+ * curvatures on the line of action that rating.c uses: a second computation. */
+static void
+test_contact_factors_match_an_independent_implementation(void **state)
+{
+    (void)state;
+    gr_pair_spec s = {gear(19, 4, 20, 0.5, 1, 0.25), gear(104, 4, 20, 0.15, 1, 0.25),
+                      gr_mm_to_m(248.506843355171), gr_mm_to_m(48.64), GR_TIP_STANDARD};
+    gr_pair_geom g;
+    assert_int_equal(gr_geometry_compute(&s, &g), GR_OK);
+    gr_rating_input in = input(14103.41869503906 * 0.076 / 2);
+    in.k_a = in.k_v = in.k_halpha = 1.0;
+    in.k_hbeta = 1.1064272863295082;
+    gr_rating r;
+    assert_int_equal(gr_rating_compute(&s, &g, &in, &r), GR_OK);
+    /* The other program's inputs are the same to 16 figures (a_w, d_a printed), so these
+     * agree to rounding of a few operations: 1e-9 relative is ample, 1e-12 too tight for
+     * the printed sigma_H0's chain of square roots. */
+    const double tol = 1e-9;
+    tu_assert_near(g.contact_ratio, 1.5363235945832296, tol);
+    tu_assert_near(r.ft_n, 14103.41869503906, tol * 14103.4);
+    tu_assert_near(r.z_h, 2.3959406670899934, tol);
+    tu_assert_near(r.z_eps, 0.906214912960638, tol);
+    tu_assert_near(r.m1, 1.00554704549864, tol);
+    tu_assert_near(r.m2, 0.8835590102280203, tol);
+    assert_true(r.pitch_in_path);
+    tu_assert_near(r.gear[0].z_bd, 1.00554704549864, tol);
+    tu_assert_near(r.gear[1].z_bd, 1.0, 0.0);
+    /* sigma_H0 is proportional to Z_E: rescale the other program's to this one's Z_E. */
+    double sh0 = 875.3827378988153e6 * r.z_e / 189.8e3;
+    tu_assert_near(r.sigma_h0_pa, sh0, tol * sh0);
+    tu_assert_near(r.gear[0].k_fbeta, 1.0864854433487987, tol);
+    tu_assert_near(r.y_eps, 0.7381784037193403, tol);
+}
+
 static void
 test_root_stress_grows_with_torque_and_contact_stress_with_its_root(void **state)
 {
@@ -280,6 +323,7 @@ main(void)
         cmocka_unit_test(test_table_1_gmbp_contact_factors_match_iso_forms_and_are_not_clamped),
         cmocka_unit_test(test_table_1_osg_is_rated),
         cmocka_unit_test(test_tip_loaded_form_factors_match_an_independent_implementation),
+        cmocka_unit_test(test_contact_factors_match_an_independent_implementation),
         cmocka_unit_test(test_root_stress_grows_with_torque_and_contact_stress_with_its_root),
         cmocka_unit_test(test_condition_e_holds_exactly_when_both_safeties_clear_their_minimums),
         cmocka_unit_test(test_rack_radius_beyond_the_clearance_and_contact_ratio_two_are_refused),
