@@ -19,6 +19,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 typedef enum {
     GR_KEY_REAL,   /* a finite decimal number */
@@ -75,6 +76,10 @@ int gr_config_text(const gr_config *c, const char *section, const char *key, con
 bool gr_config_parse_real(const char *text, double *out);
 /* The index of word among choices "a|b|c" (whole words only), or -1. */
 int gr_config_choice_index(const char *choices, const char *word);
+
+/* A schema as a table on f, a key a line: section, key, type, required or optional, the range
+ * (or the choices) and the help text, which states each optional key's default. */
+void gr_config_schema_write(FILE *f, const gr_key_spec *schema, size_t nkeys);
 
 /* The sections of a family ("condition.*") in the order the file gives them: returns how
  * many there are; the first max names go to names[] (they belong to the config). */

@@ -2,9 +2,10 @@
  * its Pareto fronts, and what is written of them.
  *
  * gr_design_out_run runs the grid-plus-Nelder-Mead search of design.h over a spec's
- * ranges and keeps, besides the best design: every feasible grid point (mass, beyond-pitch
- * coefficient lambda, contact ratio, variables), the Pareto fronts of mass (less is better)
- * against lambda and against the contact ratio (more is better), and per condition a)-e)
+ * ranges, once for each admissible tooth pair, and keeps, besides the best design (the
+ * lightest of the pairs' best): each pair's search, every feasible grid point (tooth pair,
+ * mass, beyond-pitch coefficient lambda, contact ratio, variables), the Pareto fronts of mass (less
+ * is better) against lambda and against the contact ratio (more is better), and per condition a)-e)
  * how many candidates fail it and the closest miss. gr_design_out_against places a given
  * gear config against the fronts. The record is then written as text, as one JSON document,
  * as a gear config of the best design (ready for geometry, stiffness, friction, simulate)
@@ -21,14 +22,24 @@
 
 /* A feasible grid point. */
 typedef struct {
+    int teeth[2];
     double mass_kg, lambda, contact_ratio, x[GR_DESIGN_NVAR];
 } gr_design_out_point;
 
+/* One admissible tooth pair's search. */
+typedef struct {
+    int teeth[2];
+    gr_design_opt opt;
+} gr_design_out_pair;
+
 /* The record of a search (a value struct: gr_design_out_free releases its arrays). */
 typedef struct {
-    const gr_design_spec *spec; /* not owned */
-    const char *spec_path;      /* not owned; named in the JSON */
-    gr_design_opt opt;
+    const gr_design_spec *spec;    /* not owned */
+    const char *spec_path;         /* not owned; named in the JSON */
+    gr_design_opt opt;             /* the best pair's search (the first pair's when none is
+                                    * feasible), evaluated and feasible summed over all pairs */
+    gr_design_out_pair *pair;      /* the spec's admissible pairs, in its order */
+    size_t npairs, best_pair;      /* best_pair: the index of the best design's pair */
     gr_design_candidate best;      /* when opt.found */
     gr_design_out_point *front[2]; /* [0] mass against lambda, [1] against contact ratio */
     size_t nfront[2];
@@ -48,15 +59,19 @@ typedef struct {
  * with the record freed. */
 int gr_design_out_run(const gr_design_spec *spec, const char *path, gr_design_out_result *r);
 
-/* Evaluate the gear config at config by the spec's rules (its m1, alpha1, alpha2, x1, h_a*,
- * c*; x2 again for zero backlash) and place it against the fronts: GR_OK, or the config's
- * load error. A config that is no valid candidate leaves have_ref 0 (ref.reason says why). */
+/* Evaluate the gear config at config by the spec's rules (its z1, z2, m1, alpha1, alpha2, x1,
+ * h_a*, c*; x2 again for zero backlash) and place it against the fronts: GR_OK, or the
+ * config's load error. A config that is no valid candidate (or whose tooth pair is not one
+ * of the spec's) leaves have_ref 0 (ref.reason says why). */
 int gr_design_out_against(gr_design_out_result *r, const char *config);
 
 void gr_design_out_free(gr_design_out_result *r);
 
 /* The unit of condition k's margin ("base pitches", "", "module", "mm", "S / S_min"). */
 const char *gr_design_out_unit(int k);
+
+/* The keys of a design spec (gr_design_schema), with their defaults, as a table on f. */
+void gr_design_out_schema(FILE *f);
 
 /* The report as text, or as one JSON document, on f: GR_OK or the write's error. */
 void gr_design_out_text(FILE *f, const gr_design_out_result *r);

@@ -671,3 +671,25 @@ gr_config_family(const gr_config *c, const char *family, const char **names, siz
     }
     return n;
 }
+
+void
+gr_config_schema_write(FILE *f, const gr_key_spec *schema, size_t nkeys)
+{
+    fprintf(f, "%-14s %-36s %-7s %-10s %s\n", "section", "key", "type", "required",
+            "range and meaning");
+    for (size_t i = 0; i < nkeys; i++) {
+        const gr_key_spec *k = &schema[i];
+        const char *type = k->type == GR_KEY_REAL     ? "real"
+                           : k->type == GR_KEY_INT    ? "int"
+                           : k->type == GR_KEY_CHOICE ? "choice"
+                                                      : "text";
+        char range[96] = "";
+        if (k->type == GR_KEY_REAL || k->type == GR_KEY_INT)
+            snprintf(range, sizeof range, "%c%g, %g%c ", (k->flags & GR_KEY_MIN_OPEN) ? '(' : '[',
+                     k->min, k->max, (k->flags & GR_KEY_MAX_OPEN) ? ')' : ']');
+        else if (k->type == GR_KEY_CHOICE)
+            snprintf(range, sizeof range, "%s ", k->choices);
+        fprintf(f, "%-14s %-36s %-7s %-10s %s%s\n", k->section, k->key, type,
+                (k->flags & GR_KEY_REQUIRED) ? "required" : "optional", range, k->help);
+    }
+}

@@ -5,7 +5,8 @@
  * mass against the beyond-pitch coefficient lambda and against the contact ratio (from the
  * feasible grid points), and why the rejected candidates fail (per condition: how many, and
  * the closest miss). -o writes the best design as a gear config (ready for geometry,
- * stiffness, friction, simulate); --plot writes a figure of the fronts (report/plot.c).
+ * stiffness, friction, simulate); --plot writes a figure of the fronts (report/plot.c);
+ * --schema lists the keys of a spec with their defaults.
  * This file parses the arguments; the search's record and its outputs are the library's
  * (design_out.h).
  */
@@ -20,7 +21,7 @@
 #include <stdio.h>
 
 typedef struct {
-    bool json;
+    bool json, schema;
     const char *output, *plot, *against;
 } options;
 
@@ -46,6 +47,10 @@ static const cli_option design_opts[] = {
      .label = "--against CONFIG",
      .help = "where a given gear config stands against the fronts\n"
              "(its m1, alpha1, alpha2, x1, h_a*, c*; x2 again for zero backlash)"},
+    {.name = "schema",
+     .kind = CLI_FLAG,
+     .offset = offsetof(options, schema),
+     .help = "list every key a design spec may hold, with ranges and defaults (alone)"},
     {.kind = CLI_HELP_ONLY, .label = "--help", .help = "this help"},
     {.kind = CLI_HELP_ONLY, .label = "--version", .help = "the program's version"},
 };
@@ -58,7 +63,8 @@ static const cli_command design_cmd = {
     .width = 20,
     .synopsis =
         "usage: gearrig design SPEC.ini [-o CONFIG.ini] [--plot FRONT.png] [--against CONFIG]\n"
-        "                      [--json]\n",
+        "                      [--json]\n"
+        "       gearrig design --schema\n",
     .about =
         "Search the gear pair of least mass that satisfies the conditions a)-e) of a gear\n"
         "with meshing beyond the pitch point (Section 3): a full grid over the spec's ranges,\n"
@@ -74,6 +80,13 @@ cmd_design(int argc, char **argv)
     int first, st = cli_opts_parse(&design_cmd, argc, argv, &o, &first);
     if (st != CLI_OPTS_GO)
         return st;
+    if (o.schema) {
+        if (first < argc || o.json || o.output || o.plot || o.against)
+            return cli_usage_error("design", "--schema takes no SPEC or other option: '%s'",
+                                   first < argc ? argv[first] : "--schema");
+        gr_design_out_schema(stdout);
+        return gr_outfile_flush_stdout() == GR_OK ? CLI_EXIT_OK : cli_fail();
+    }
     if (argc - first != 1)
         return cli_usage(&design_cmd, CLI_EXIT_USAGE);
     gr_design_spec spec;

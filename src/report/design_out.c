@@ -8,6 +8,7 @@
 #include "gearrig/design_out.h"
 
 #include "gearrig/alloc.h"
+#include "gearrig/config.h"
 #include "gearrig/error.h"
 #include "gearrig/gearset.h"
 #include "gearrig/json.h"
@@ -20,9 +21,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const cond_name[5] = {"a) lambda >= 0", "b) contact ratio >= 1",
-                                         "c) tip thickness", "d) no interference",
-                                         "e) strength (ISO 6336)"};
+static const char *const cond_name[5] = {"a) lambda", "b) contact ratio", "c) tip thickness",
+                                         "d) no interference", "e) strength (ISO 6336)"};
 static const char *const cond_unit[5] = {"base pitches", "", "module", "mm", "S / S_min"};
 static const char *const var_name[GR_DESIGN_NVAR] = {"m1_mm", "alpha1_deg",    "alpha2_deg",
                                                      "x1",    "addendum_coef", "clearance_coef"};
@@ -37,6 +37,7 @@ gr_design_out_unit(int k)
 
 typedef struct {
     gr_design_out_result *r;
+    gr_design_spec spec;      /* the result's, with the tooth pair being searched */
     gr_design_out_point *pts; /* the feasible grid points */
     size_t npts, cap;
     int oom;
@@ -47,7 +48,7 @@ evaluate(const double *x, void *ctx, double *violation)
 {
     search *s = ctx;
     gr_design_candidate c;
-    gr_design_evaluate(s->r->spec, x, &c);
+    gr_design_evaluate(&s->spec, x, &c);
     *violation = c.violation;
     return c.valid ? c.mass_kg : 1e6;
 }
@@ -60,7 +61,7 @@ visit(const double *x, double f, double violation, void *ctx)
     (void)f;
     (void)violation;
     gr_design_candidate c;
-    gr_design_evaluate(r->spec, x, &c);
+    gr_design_evaluate(&s->spec, x, &c);
     if (!c.valid) {
         r->invalid++;
         snprintf(r->invalid_reason, sizeof r->invalid_reason, "%s", c.reason);
@@ -84,6 +85,8 @@ visit(const double *x, double f, double violation, void *ctx)
         s->cap = cap;
     }
     gr_design_out_point *p = &s->pts[s->npts++];
+    p->teeth[0] = s->spec.teeth[0];
+    p->teeth[1] = s->spec.teeth[1];
     p->mass_kg = c.mass_kg;
     p->lambda = c.lambda;
     p->contact_ratio = c.contact_ratio;
@@ -146,22 +149,51 @@ gr_design_out_run(const gr_design_spec *spec, const char *path, gr_design_out_re
         r->front_dmass_kg[k] = r->front_dvalue[k] = NAN;
     for (int k = 0; k < 5; k++)
         r->closest[k] = INFINITY;
-    search s = {.r = r};
-    int rc = gr_design_minimize(&spec->box, evaluate, &s, visit, &s, &r->opt);
-    if (rc == GR_OK && s.oom)
+    if (spec->npairs < 1)
+        return gr_error(GR_EINVAL, "the spec admits no tooth pair: '%s'", path);
+    search *s = gr_calloc(1, sizeof *s);
+    if (!s || !(r->pair = gr_calloc(spec->npairs, sizeof *r->pair))) {
+        free(s);
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", path);
+    }
+    s->r = r;
+    s->spec = *spec;
+    r->npairs = spec->npairs;
+    int rc = GR_OK;
+    size_t evaluated = 0, feasible = 0;
+    /* Each admissible pair is a search of its own; the best is the lightest of their best. */
+    for (size_t i = 0; i < spec->npairs && rc == GR_OK; i++) {
+        gr_design_out_pair *pr = &r->pair[i];
+        s->spec.teeth[0] = pr->teeth[0] = spec->pairs[i][0];
+        s->spec.teeth[1] = pr->teeth[1] = spec->pairs[i][1];
+        rc = gr_design_minimize(&spec->box, evaluate, s, visit, s, &pr->opt);
+        evaluated += pr->opt.evaluated;
+        feasible += pr->opt.feasible;
+        if (rc == GR_OK && pr->opt.found
+            && (!r->pair[r->best_pair].opt.found || pr->opt.f < r->pair[r->best_pair].opt.f))
+            r->best_pair = i;
+    }
+    r->opt = r->pair[r->best_pair].opt;
+    r->opt.evaluated = evaluated;
+    r->opt.feasible = feasible;
+    if (rc == GR_OK && s->oom)
         rc = gr_error(GR_ENOMEM, "out of memory for the feasible designs: '%s'", path);
     for (int w = 0; w < 2 && rc == GR_OK; w++)
-        if (!(r->front[w] = gr_calloc(s.npts + 1, sizeof *r->front[w])))
+        if (!(r->front[w] = gr_calloc(s->npts + 1, sizeof *r->front[w])))
             rc = gr_error(GR_ENOMEM, "out of memory: '%s'", "design");
     for (int w = 0; w < 2 && rc == GR_OK; w++)
-        r->nfront[w] = front(s.pts, s.npts, w, r->front[w]);
-    free(s.pts);
+        r->nfront[w] = front(s->pts, s->npts, w, r->front[w]);
+    free(s->pts);
+    if (rc == GR_OK && r->opt.found) {
+        s->spec.teeth[0] = r->pair[r->best_pair].teeth[0];
+        s->spec.teeth[1] = r->pair[r->best_pair].teeth[1];
+        gr_design_evaluate(&s->spec, r->opt.x, &r->best);
+    }
+    free(s);
     if (rc != GR_OK) {
         gr_design_out_free(r);
         return rc;
     }
-    if (r->opt.found)
-        gr_design_evaluate(spec, r->opt.x, &r->best);
     return GR_OK;
 }
 
@@ -192,6 +224,7 @@ gr_design_out_against(gr_design_out_result *r, const char *config)
         free(gs);
         return rc;
     }
+    int z1 = gs->spec.pinion.teeth, z2 = gs->spec.wheel.teeth;
     double xr[GR_DESIGN_NVAR] = {gr_m_to_mm(gs->spec.pinion.module_m),
                                  gr_rad_to_deg(gs->spec.pinion.pressure_angle_rad),
                                  gr_rad_to_deg(gs->spec.wheel.pressure_angle_rad),
@@ -200,7 +233,21 @@ gr_design_out_against(gr_design_out_result *r, const char *config)
                                  gs->spec.pinion.clearance_coef};
     free(gs);
     r->against = config;
-    gr_design_evaluate(r->spec, xr, &r->ref);
+    if (gr_design_pair_index(r->spec, z1, z2) < 0) {
+        memset(&r->ref, 0, sizeof r->ref);
+        snprintf(r->ref.reason, sizeof r->ref.reason,
+                 "its tooth pair %d/%d is not one the spec admits", z1, z2);
+        r->have_ref = 0;
+        return GR_OK;
+    }
+    gr_design_spec *one = gr_malloc(sizeof *one);
+    if (!one)
+        return gr_error(GR_ENOMEM, "out of memory: '%s'", config);
+    *one = *r->spec;
+    one->teeth[0] = z1;
+    one->teeth[1] = z2;
+    gr_design_evaluate(one, xr, &r->ref);
+    free(one);
     r->have_ref = r->ref.valid;
     if (r->have_ref) {
         against_front(r->front[0], r->nfront[0], 0, r->ref.mass_kg, r->ref.lambda,
@@ -219,6 +266,9 @@ gr_design_out_free(gr_design_out_result *r)
         r->front[w] = NULL;
         r->nfront[w] = 0;
     }
+    free(r->pair);
+    r->pair = NULL;
+    r->npairs = 0;
 }
 
 /* ---- the gear config of the best design ---- */
@@ -300,12 +350,22 @@ gr_design_out_plot(const char *png, const gr_design_out_result *r)
     return rc;
 }
 
+/* ---- the schema ---- */
+
+void
+gr_design_out_schema(FILE *f)
+{
+    gr_config_schema_write(f, gr_design_schema, gr_design_schema_len);
+}
+
 /* ---- JSON ---- */
 
 static void
-candidate_json(gr_json *o, const gr_design_candidate *c)
+candidate_json(gr_json *o, const gr_design_candidate *c, const gr_design_spec *spec)
 {
     gr_json *v = gr_json_add_object(o, "variables");
+    gr_json_add_int(v, "pinion_teeth", c->pair.pinion.teeth);
+    gr_json_add_int(v, "wheel_teeth", c->pair.wheel.teeth);
     for (int i = 0; i < GR_DESIGN_NVAR; i++)
         gr_json_add_number(v, var_name[i], c->x[i]);
     gr_json_add_number(v, "m2_mm", gr_m_to_mm(c->pair.wheel.module_m));
@@ -320,9 +380,18 @@ candidate_json(gr_json *o, const gr_design_candidate *c)
         gr_json *e = gr_json_add_object(m, NULL);
         char id[2] = {(char)('a' + k), '\0'};
         gr_json_add_string(e, "id", id);
+        gr_json_add_bool(e, "required", k != 0 || spec->beyond_pitch);
+        gr_json_add_number(e, "value", c->value[k]);
+        gr_json_add_number(e, "limit", c->limit[k]); /* the spec's minimum (design.h) */
         gr_json_add_number(e, "margin", c->margin[k]);
         gr_json_add_string(e, "margin_unit", cond_unit[k]);
         gr_json_add_bool(e, "holds", c->margin[k] >= 0.0);
+        if (k == 4) { /* the two safeties against their own minimums */
+            gr_json_add_number(e, "safety_bending_S_F", c->s_f);
+            gr_json_add_number(e, "min_safety_bending_S_Fmin", spec->rating.s_fmin);
+            gr_json_add_number(e, "safety_contact_S_H", c->s_h);
+            gr_json_add_number(e, "min_safety_contact_S_Hmin", spec->rating.s_hmin);
+        }
     }
 }
 
@@ -335,6 +404,8 @@ fronts_json(gr_json *fronts, const gr_design_out_result *r)
         const gr_design_out_point *ix = r->front[w];
         for (size_t i = 0; i < r->nfront[w]; i++) {
             gr_json *e = gr_json_add_object(a, NULL);
+            gr_json_add_int(e, "pinion_teeth", ix[i].teeth[0]);
+            gr_json_add_int(e, "wheel_teeth", ix[i].teeth[1]);
             gr_json_add_number(e, "mass_kg", ix[i].mass_kg);
             gr_json_add_number(e, w ? "contact_ratio" : "beyond_pitch_coefficient",
                                value_of(&ix[i], w));
@@ -347,12 +418,44 @@ static void
 against_json(gr_json *a, const gr_design_out_result *r)
 {
     gr_json_add_string(a, "config", r->against);
-    candidate_json(a, &r->ref);
+    candidate_json(a, &r->ref, r->spec);
     gr_json_add_bool(a, "feasible", r->ref.feasible);
     gr_json_add_number(a, "front_lambda_mass_difference_kg", r->front_dmass_kg[0]);
     gr_json_add_number(a, "front_lambda_difference", r->front_dvalue[0]);
     gr_json_add_number(a, "front_contact_ratio_mass_difference_kg", r->front_dmass_kg[1]);
     gr_json_add_number(a, "front_contact_ratio_difference", r->front_dvalue[1]);
+}
+
+/* The admissible tooth pairs and each one's search: which pairs were searched and how each
+ * fared. */
+static void
+tooth_pairs_json(gr_json *root, const gr_design_out_result *r)
+{
+    const gr_design_spec *sp = r->spec;
+    gr_json *t = gr_json_add_object(root, "tooth_pairs");
+    if (sp->have_ratio) {
+        gr_json_add_number(t, "ratio", sp->ratio);
+        gr_json_add_number(t, "ratio_tol", sp->ratio_tol);
+    }
+    gr_json_add_int(t, "pinion_teeth_min", sp->teeth_lo[0]);
+    gr_json_add_int(t, "pinion_teeth_max", sp->teeth_hi[0]);
+    if (!sp->wheel_from_ratio) {
+        gr_json_add_int(t, "wheel_teeth_min", sp->teeth_lo[1]);
+        gr_json_add_int(t, "wheel_teeth_max", sp->teeth_hi[1]);
+    }
+    gr_json *a = gr_json_add_array(t, "admissible");
+    for (size_t i = 0; i < r->npairs; i++) {
+        const gr_design_out_pair *p = &r->pair[i];
+        gr_json *e = gr_json_add_object(a, NULL);
+        gr_json_add_int(e, "pinion_teeth", p->teeth[0]);
+        gr_json_add_int(e, "wheel_teeth", p->teeth[1]);
+        gr_json_add_number(e, "ratio", (double)p->teeth[1] / p->teeth[0]);
+        gr_json_add_int(e, "grid_points", (long)p->opt.evaluated);
+        gr_json_add_int(e, "feasible_points", (long)p->opt.feasible);
+        gr_json_add_bool(e, "found", p->opt.found);
+        gr_json_add_number(e, "best_mass_kg", p->opt.found ? p->opt.f : NAN);
+        gr_json_add_bool(e, "best", p->opt.found && i == r->best_pair);
+    }
 }
 
 int
@@ -370,9 +473,10 @@ gr_design_out_json(FILE *f, const gr_design_out_result *r)
     gr_json_add_bool(root, "refined", opt->refined);
     gr_json_add_bool(root, "found", opt->found);
     if (opt->found) {
-        candidate_json(gr_json_add_object(root, "best"), &r->best);
+        candidate_json(gr_json_add_object(root, "best"), &r->best, r->spec);
         gr_json_add_number(root, "grid_best_mass_kg", opt->grid_f);
     }
+    tooth_pairs_json(root, r);
     fronts_json(gr_json_add_object(root, "pareto_front"), r);
     gr_json *rej = gr_json_add_array(root, "rejections");
     for (int k = 0; k < 5; k++) {
@@ -393,10 +497,42 @@ gr_design_out_json(FILE *f, const gr_design_out_result *r)
 /* ---- text ---- */
 
 static void
-margins_text(FILE *f, const gr_design_candidate *c)
+margins_text(FILE *f, const gr_design_candidate *c, const gr_design_spec *spec)
 {
-    for (int k = 0; k < 5; k++)
-        fprintf(f, "  %-24s margin %+.4f %s\n", cond_name[k], c->margin[k], cond_unit[k]);
+    for (int k = 0; k < 5; k++) {
+        if (k == 0 && !spec->beyond_pitch) {
+            fprintf(f, "  %-24s not required (beyond_pitch = no)\n", cond_name[k]);
+            continue;
+        }
+        fprintf(f, "  %-24s margin %+.4f %s (%.4f against %.4g)", cond_name[k], c->margin[k],
+                cond_unit[k], c->value[k], c->limit[k]);
+        if (k == 4)
+            fprintf(f, ": S_F %.3f / S_Fmin %.3g, S_H %.3f / S_Hmin %.3g", c->s_f,
+                    spec->rating.s_fmin, c->s_h, spec->rating.s_hmin);
+        fputc('\n', f);
+    }
+}
+
+static void
+pairs_text(FILE *f, const gr_design_out_result *r)
+{
+    const gr_design_spec *sp = r->spec;
+    if (sp->have_ratio)
+        fprintf(f, "\ntooth pairs admissible (z1 %d-%d, ratio %g +- %g): %zu\n", sp->teeth_lo[0],
+                sp->teeth_hi[0], sp->ratio, sp->ratio_tol, r->npairs);
+    else
+        fprintf(f, "\ntooth pairs admissible (z1 %d-%d, z2 %d-%d): %zu\n", sp->teeth_lo[0],
+                sp->teeth_hi[0], sp->teeth_lo[1], sp->teeth_hi[1], r->npairs);
+    for (size_t i = 0; i < r->npairs; i++) {
+        const gr_design_out_pair *p = &r->pair[i];
+        fprintf(f, "  %3d/%-4d ratio %.4f: %zu feasible of %zu", p->teeth[0], p->teeth[1],
+                (double)p->teeth[1] / p->teeth[0], p->opt.feasible, p->opt.evaluated);
+        if (p->opt.found)
+            fprintf(f, ", best %.4f kg%s\n", p->opt.f,
+                    i == r->best_pair ? " (the best design)" : "");
+        else
+            fprintf(f, ", none feasible\n");
+    }
 }
 
 static void
@@ -404,8 +540,11 @@ best_text(FILE *f, const gr_design_out_result *r)
 {
     const gr_design_opt *opt = &r->opt;
     const gr_design_candidate *b = &r->best;
-    fprintf(f, "design %s: %zu grid points, %zu feasible; Nelder-Mead %d iterations, %s, %s\n",
-            r->spec->name, opt->evaluated, opt->feasible, opt->nm_iters,
+    fprintf(f,
+            "design %s: %zu tooth pair%s, %zu grid points, %zu feasible; Nelder-Mead %d "
+            "iterations, %s, %s\n",
+            r->spec->name, r->npairs, r->npairs == 1 ? "" : "s", opt->evaluated, opt->feasible,
+            opt->nm_iters,
             opt->nm_converged ? "converged (simplex size < 1e-7 of the box)" : "not converged",
             opt->refined ? "improved on the grid" : "no feasible improvement on the grid");
     if (!opt->found) {
@@ -415,13 +554,14 @@ best_text(FILE *f, const gr_design_out_result *r)
     fprintf(f, "\nbest: mass %.4f kg (%s blanks less the bore; grid best %.4f kg)\n", b->mass_kg,
             r->spec->blank_tip ? "tip-circle" : "reference-circle", opt->grid_f);
     fprintf(f,
-            "  m1 %.4f mm, alpha1 %.4f deg, m2 %.4f mm, alpha2 %.4f deg, x1 %.4f, x2 %.4f,"
-            " h_a* %.3f, c* %.3f\n",
-            b->x[0], b->x[1], gr_m_to_mm(b->pair.wheel.module_m), b->x[2], b->x[3],
-            b->pair.wheel.profile_shift, b->x[4], b->x[5]);
+            "  z1 %d, z2 %d, m1 %.4f mm, alpha1 %.4f deg, m2 %.4f mm, alpha2 %.4f deg, x1 %.4f,"
+            " x2 %.4f, h_a* %.3f, c* %.3f\n",
+            b->pair.pinion.teeth, b->pair.wheel.teeth, b->x[0], b->x[1],
+            gr_m_to_mm(b->pair.wheel.module_m), b->x[2], b->x[3], b->pair.wheel.profile_shift,
+            b->x[4], b->x[5]);
     fprintf(f, "  lambda %.4f, contact ratio %.4f, S_F %.3f, S_H %.3f\n", b->lambda,
             b->contact_ratio, b->s_f, b->s_h);
-    margins_text(f, b);
+    margins_text(f, b, r->spec);
 }
 
 static void
@@ -458,7 +598,7 @@ against_text(FILE *f, const gr_design_out_result *r)
             "x2 %.4f (zero backlash), %s\n",
             r->against, ref->mass_kg, ref->lambda, ref->contact_ratio,
             ref->pair.wheel.profile_shift, ref->feasible ? "satisfies a)-e)" : "fails a)-e)");
-    margins_text(f, ref);
+    margins_text(f, ref, r->spec);
     fprintf(f,
             "  against the lambda front: the lightest design with at least its lambda "
             "differs in mass by %+.4f kg (< 0: lighter); the best no heavier differs in "
@@ -472,6 +612,7 @@ void
 gr_design_out_text(FILE *f, const gr_design_out_result *r)
 {
     best_text(f, r);
+    pairs_text(f, r);
     fronts_text(f, r);
     if (r->against)
         against_text(f, r);

@@ -680,21 +680,5 @@ gr_geometry_out_csv(const char *path, const gr_gearset *sets, size_t n)
 void
 gr_geometry_out_schema(FILE *f)
 {
-    fprintf(f, "%-14s %-36s %-7s %-10s %s\n", "section", "key", "type", "required",
-            "range and meaning");
-    for (size_t i = 0; i < gr_gearset_schema_len; i++) {
-        const gr_key_spec *k = &gr_gearset_schema[i];
-        const char *type = k->type == GR_KEY_REAL     ? "real"
-                           : k->type == GR_KEY_INT    ? "int"
-                           : k->type == GR_KEY_CHOICE ? "choice"
-                                                      : "text";
-        char range[96] = "";
-        if (k->type == GR_KEY_REAL || k->type == GR_KEY_INT)
-            snprintf(range, sizeof range, "%c%g, %g%c ", (k->flags & GR_KEY_MIN_OPEN) ? '(' : '[',
-                     k->min, k->max, (k->flags & GR_KEY_MAX_OPEN) ? ')' : ']');
-        else if (k->type == GR_KEY_CHOICE)
-            snprintf(range, sizeof range, "%s ", k->choices);
-        fprintf(f, "%-14s %-36s %-7s %-10s %s%s\n", k->section, k->key, type,
-                (k->flags & GR_KEY_REQUIRED) ? "required" : "optional", range, k->help);
-    }
+    gr_config_schema_write(f, gr_gearset_schema, gr_gearset_schema_len);
 }
