@@ -19,6 +19,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 typedef enum {
     GR_KEY_REAL,   /* a finite decimal number */
@@ -83,6 +84,10 @@ int gr_config_choice_index(const char *choices, const char *word);
  * when the file cannot be opened. */
 int gr_config_peek(const char *path, const char *section, const char *key, char *value, size_t cap,
                    int *line);
+
+/* A schema as a table on f, a key a line: section, key, type, required or optional, the range
+ * (or the choices) and the help text, which states each optional key's default. */
+void gr_config_schema_write(FILE *f, const gr_key_spec *schema, size_t nkeys);
 
 /* The sections of a family ("condition.*") in the order the file gives them: returns how
  * many there are; the first max names go to names[] (they belong to the config). */
