@@ -365,15 +365,18 @@ fi
 # channel (mk/bench_order.c: 12.5 rev/s with +-1 % ripple, one pulse a revolution, written
 # first, not timed) through `analyze --json --orders-from tacho`, whose order tracking streams
 # over the recording (order.h: chunks of samples, windows of pulses). The figure: the four
-# channels' samples over the CPU time the tracking adds (the tachometer's passes, the
-# resampling at 512 points a revolution and the order spectra), i.e. the run with the
+# channels' samples over the CPU time the tracking adds (the tachometer's pass, the
+# resampling at 320 points a revolution and the order spectra), i.e. the run with the
 # tachometer less the same analysis without it (--orders-from estimate), and the whole run's
-# rate beside it; peak memory at 10 min and at 1 h, to show it flat in the length.
-# BENCH_ORDER_S sets the long run's seconds (default 3600).
+# rate beside it; peak memory at 10 min and at 1 h, to show it flat in the length. Then
+# `--tsa` on the same files (time-synchronous averages of every channel for the pinion,
+# along the tachometer's pulses: tsa.h, streamed): its CPU time and peak memory at both
+# lengths. BENCH_ORDER_S sets the long run's seconds (default 3600).
 order_long=${BENCH_ORDER_S:-3600}
 if cc -std=c11 -O2 -D_POSIX_C_SOURCE=200809L -Iinclude mk/bench_order.c libgearrig.a \
         $libs_all -fopenmp -lm -o "$tmp/bench_order"; then
     ord_rss=""
+    tsa_rss=""
     for secs in 600 "$order_long"; do
         mkdir -p "$tmp/ord"
         if ! "$tmp/bench_order" "$tmp/ord" "$secs"; then
@@ -391,12 +394,17 @@ if cc -std=c11 -O2 -D_POSIX_C_SOURCE=200809L -Iinclude mk/bench_order.c libgearr
                    secs, n / d / 1e6, d, c1, n / c1 / 1e6, m / 1024, w }')
         echo "order tracking: $ord"
         ord_rss="$ord_rss $(awk -v m="$m1" 'BEGIN { printf "%.1f", m / 1024 }')"
+        timed "$tmp/ord2.t" "$GEARRIG" analyze --json --tsa --orders-from tacho "$tmp/ord/order.ini" >/dev/null
+        read -r w2 u2 s2 m2 <"$tmp/ord2.t"
+        echo "order tracking: --tsa at $secs s: $(awk -v u="$u2" -v s="$s2" -v w="$w2" -v m="$m2" 'BEGIN {
+            printf "%.2f s CPU, %.1f s wall, %.1f MB", u + s, w, m / 1024 }')"
+        tsa_rss="$tsa_rss $(awk -v m="$m2" 'BEGIN { printf "%.1f", m / 1024 }')"
         rm -rf "$tmp/ord"
     done
-    echo "order tracking: peak memory at 600 s and ${order_long} s:$ord_rss MB" \
+    echo "order tracking: peak memory at 600 s and ${order_long} s:$ord_rss MB; with --tsa:$tsa_rss MB" \
          "(load average $(cut -d' ' -f1 /proc/loadavg): the machine is shared, CPU times stretch)"
     row "order tracking, ${order_long} s 4-ch + tacho" "$(echo "$ord" | sed 's/^[0-9]* s: //; s/ (.*//')" \
-        "" "peak MB at 600 s /${order_long} s:$ord_rss" ">= 30 M samples/s per core, flat memory"
+        "" "peak MB at 600 s /${order_long} s:$ord_rss (--tsa:$tsa_rss)" ">= 30 M samples/s per core, flat memory"
 else
     echo "order tracking: could not build mk/bench_order.c"
 fi

@@ -88,6 +88,22 @@ size_t gr_order_tracker_total(const gr_order_tracker *t);
 size_t gr_order_tracker_bytes(const gr_order_tracker *t);
 void gr_order_tracker_destroy(gr_order_tracker *t); /* NULL is a no-op */
 
+/* ---- the time of a shaft angle, streamed ---- */
+
+/* Pulse k (times[k], the caller's array, kept until destroy) marks k * revs_per_pulse
+ * revolutions; the time of an angle between pulses comes from a natural cubic spline through
+ * a window of GR_ORDER_PULSE_WINDOW pulses, refitted when the angle asked for lies within
+ * GR_ORDER_EDGE pulses of the window's ends (but at the record's true ends), so that it
+ * equals one spline through all the pulses (within the 7e-10 of the end conditions) in
+ * memory independent of the count. Fastest when the angles asked for increase. */
+typedef struct gr_angle_clock gr_angle_clock;
+
+gr_angle_clock *gr_angle_clock_create(const double *times, size_t count, double revs_per_pulse);
+/* *time [s] of angle a [revolutions from the first pulse]; NaN outside the pulses' span. */
+int gr_angle_clock_time(gr_angle_clock *c, double a, double *time);
+size_t gr_angle_clock_bytes(void);              /* what one holds */
+void gr_angle_clock_destroy(gr_angle_clock *c); /* NULL is a no-op */
+
 /* ---- tachometer pulses, streamed ---- */
 
 typedef struct gr_tacho_finder gr_tacho_finder;

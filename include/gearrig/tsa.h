@@ -10,7 +10,8 @@
  * shaft's angle (a tachometer's, order.h, or a virtual one from the mesh line's ridge,
  * speed.h), through which a natural cubic spline of time against angle gives the time of
  * every angle point, so that a run-up averages as cleanly as a steady run. Streaming: memory
- * does not grow with the recording's length (with a profile, but for the pulses' spline).
+ * does not grow with the recording's length, with a profile too (its spline is taken over
+ * windows of pulses, order.h's gr_angle_clock; the pulse times are the caller's array).
  *
  * The indicators (Lebold, McClintic, Campbell, Byington and Maynard, "Review of vibration
  * analysis methods for gearbox diagnostics and prognostics", Proc. 54th Meeting of the
@@ -44,7 +45,8 @@ typedef struct {
     size_t points;   /* per revolution, >= 16 */
     /* A speed profile, or NULL for a steady shaft_hz (shaft_hz is then the mean, for the
      * checks): pulse k at times[k] [s] marks k * revs_per_pulse revolutions of this shaft
-     * (for the wheel of a pinion tachometer, z1 / (z2 ppr)). Copied at create. */
+     * (for the wheel of a pinion tachometer, z1 / (z2 ppr)). The caller's array, kept
+     * until destroy (not copied). */
     const double *times;
     size_t count;          /* pulses, >= 3 when times is given */
     double revs_per_pulse; /* > 0 */

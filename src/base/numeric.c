@@ -98,6 +98,20 @@ struct gr_spline {
     double lo, hi;
 };
 
+/* Callers evaluate at increasing abscissas, a fraction of an interval apart (resampling).
+ * GSL's accelerator binary-searches the rest of the table whenever x leaves the cached
+ * interval; a short walk forward from it finds the same interval (x in [x_i, x_i+1), the
+ * last one closed) in a step or two, and the search is left for the jumps. */
+static void
+walk(gr_spline *s, double x)
+{
+    const double *xa = s->sp->x;
+    size_t i = s->acc->cache, last = s->sp->size - 2;
+    for (int k = 0; k < 8 && i < last && x >= xa[i + 1]; k++)
+        i++;
+    s->acc->cache = i;
+}
+
 gr_spline *
 gr_numeric_spline_create(const double *x, const double *y, size_t n)
 {
@@ -129,6 +143,7 @@ gr_numeric_spline_eval(gr_spline *s, double x)
 {
     if (!(x >= s->lo && x <= s->hi))
         return NAN;
+    walk(s, x);
     return gsl_spline_eval(s->sp, x, s->acc);
 }
 
@@ -159,6 +174,7 @@ gr_numeric_spline_deriv(gr_spline *s, double x)
 {
     if (!(x >= s->lo && x <= s->hi))
         return NAN;
+    walk(s, x);
     return gsl_spline_eval_deriv(s->sp, x, s->acc);
 }
 

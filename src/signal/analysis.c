@@ -75,6 +75,10 @@ struct gr_analysis {
     den_ctx ctx[GR_REC_MAX_CHANNELS];
     moments m_raw[GR_REC_MAX_CHANNELS], m_den[GR_REC_MAX_CHANNELS];
     gr_resampler *rs;
+    /* The tachometer's range, read in the spectra's pass (when its trigger level or
+     * hysteresis comes from the signal): its own first pass over the file saved. */
+    bool tacho_in_pass;
+    double tacho_range[2];
 };
 
 static void warn(gr_analysis_result *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -213,14 +217,29 @@ plan(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r)
 static int
 read_all(gr_analysis *a, const gr_recording *rec, gr_rec_reader *rd)
 {
-    double *buf = gr_malloc(READ_FRAMES * rec->nch * sizeof *buf);
+    size_t nread = rec->nch + (a->tacho_in_pass ? 1 : 0); /* the tachometer last */
+    double *buf = gr_malloc(READ_FRAMES * nread * sizeof *buf);
     if (!buf)
         return gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
     int rc = GR_OK;
+    a->tacho_range[0] = INFINITY;
+    a->tacho_range[1] = -INFINITY;
     for (;;) {
         size_t got = 0;
         if ((rc = gr_recording_reader_read(rd, buf, READ_FRAMES, &got)) != GR_OK || got == 0)
             break;
+        if (a->tacho_in_pass) { /* its range, then the frames closed up to the analysed ones */
+            double lo = a->tacho_range[0], hi = a->tacho_range[1];
+            for (size_t i = 0; i < got; i++) {
+                double v = buf[i * nread + rec->nch];
+                lo = v < lo ? v : lo; /* fmin/fmax are calls into libm here; NaN skipped alike */
+                hi = v > hi ? v : hi;
+                for (size_t c = 0; c < rec->nch; c++) /* forward: never over what is unread */
+                    buf[i * rec->nch + c] = buf[i * nread + c];
+            }
+            a->tacho_range[0] = lo;
+            a->tacho_range[1] = hi;
+        }
         /* RMS over the recording at its own rate: a resampler's filter would remove what
          * lies above the new Nyquist frequency (QA: 1.645 resampled, 2.317 at its rate). */
         for (size_t c = 0; c < rec->nch; c++)
@@ -273,10 +292,11 @@ only_what_raw_shows(gr_harmonics *den, const gr_harmonics *raw)
 }
 
 /* The tachometer's pulses (order.h), streamed: a first pass for the signal's range when
- * the trigger level or hysteresis is not given, a second for the crossings. Memory: a block
- * and the pulse times (8 bytes a pulse), not the channel. */
+ * the trigger level or hysteresis is not given and range (lo, hi: read in the spectra's
+ * pass) is NULL, a second for the crossings. Memory: a block and the pulse times (8 bytes a
+ * pulse), not the channel. */
 static int
-tacho_pulses(const gr_recording *rec, double **times, size_t *count)
+tacho_pulses(const gr_recording *rec, const double *range, double **times, size_t *count)
 {
     gr_recording *one = gr_malloc(sizeof *one);
     double *buf = gr_malloc(READ_FRAMES * sizeof *buf);
@@ -288,11 +308,12 @@ tacho_pulses(const gr_recording *rec, double **times, size_t *count)
     *one = *rec;
     one->ch[0] = rec->tacho;
     one->nch = 1;
-    double lo = INFINITY, hi = -INFINITY, level = rec->tacho_level_V,
-           hyst = rec->tacho_hysteresis_V;
+    double lo = range ? range[0] : INFINITY, hi = range ? range[1] : -INFINITY,
+           level = rec->tacho_level_V, hyst = rec->tacho_hysteresis_V;
     gr_tacho_finder *f = NULL;
     int rc = GR_OK;
-    for (int pass = isnan(level) || isnan(hyst) ? 0 : 1; pass < 2 && rc == GR_OK; pass++) {
+    for (int pass = range || (!isnan(level) && !isnan(hyst)) ? 1 : 0; pass < 2 && rc == GR_OK;
+         pass++) {
         if (pass == 1) {
             if (isnan(level))
                 level = 0.5 * (lo + hi);
@@ -333,8 +354,8 @@ tacho_pulses(const gr_recording *rec, double **times, size_t *count)
 /* The speed from the tachometer: pulses, the profile per revolution, its mean over the
  * pulses' span; the pinion's (a wheel's tachometer times z2 / z1). */
 static int
-tacho_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_result *r,
-            double *ratio)
+tacho_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *range,
+            gr_analysis_result *r, double *ratio)
 {
     gr_speed_info *sp = &r->speed;
     int z1 = (int)lround(cfg->mesh_hz / cfg->shaft_hz);
@@ -346,7 +367,7 @@ tacho_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_res
     double to_pinion = rec->tacho_shaft == 1 ? (double)cfg->wheel_teeth / z1 : 1.0;
     double *t = NULL;
     size_t count = 0;
-    int rc = tacho_pulses(rec, &t, &count);
+    int rc = tacho_pulses(rec, range, &t, &count);
     if (rc != GR_OK)
         return gr_error_prefix(rc, "%s: tachometer channel '%s'", rec->sidecar, rec->tacho.name);
     double *tm = gr_malloc(count * sizeof *tm), *rpm = gr_malloc(count * sizeof *rpm);
@@ -483,6 +504,27 @@ order_sink(void *user, size_t ch, const double *y, size_t n)
     return gr_spectrum_push(((order_ctx *)user)->spec[ch], y, n, 1);
 }
 
+/* The smallest multiple of 16 of the form 2^a 3^b 5^c at or above 2 top, at least 64 (and at
+ * most 2^16). */
+static size_t
+points_for(double top)
+{
+    size_t P = 64;
+    while ((double)P < 2 * top && P < ((size_t)1 << 16))
+        P += 16;
+    for (;; P += 16) {
+        size_t m = P;
+        while (m % 2 == 0)
+            m /= 2;
+        while (m % 3 == 0)
+            m /= 3;
+        while (m % 5 == 0)
+            m /= 5;
+        if (m == 1)
+            return P;
+    }
+}
+
 /* Every channel tracked at constant pinion angle from the tachometer's pulses, its order
  * spectrum, and each harmonic's amplitude read from it (amp_order_peak). */
 static int
@@ -495,10 +537,14 @@ order_harmonics(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis
     /* Pulses of the tachometer's shaft; a wheel's angle a is the pinion's a z2 / z1, so the
      * pinion's pulses per its revolution are ppr / to_pinion (not whole in general): the
      * tracking works in the tachometer shaft's angle and the orders are scaled. */
-    size_t P = 64;
+    /* Points a revolution from the highest order analysed: the last mesh order's upper
+     * sidebands and 2 orders beyond (its floor reaches 1.5 orders out), twice over (the
+     * order spectrum's Nyquist order is P / 2), rounded up to a multiple of 16 whose other
+     * factors are 3s and 5s (a block of P R points is an FFT of small primes). At 30 teeth,
+     * 5 orders and 3 sidebands: top 155, P 320. A power of two would give 512, 1.6 times the
+     * points to interpolate and transform for orders that are not analysed. */
     double top = (cfg->orders * z1 + cfg->sidebands + 2) * to_pinion; /* in tacho orders */
-    while ((double)P < 2 * top && P < ((size_t)1 << 16))
-        P *= 2;
+    size_t P = points_for(top);
     /* Every channel tracked in one pass over the recording (order.h: chunks and pulse
      * windows, memory flat in the length), each straight into its order spectrum. */
     size_t revs = (size_t)floor((double)(r->tacho_count - 1) / ppr), R = 1;
@@ -564,7 +610,7 @@ order_harmonics(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis
 /* The speed the orders are labelled at (analysis.h), as a ratio to the nominal one. */
 static int
 label_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *amp, size_t nb,
-            gr_analysis_result *r, double *ratio)
+            const double *tacho_range, gr_analysis_result *r, double *ratio)
 {
     gr_speed_info *sp = &r->speed;
     sp->nominal_rpm = 60 * cfg->shaft_hz;
@@ -578,7 +624,7 @@ label_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *a
                         rec->sidecar);
     if (rec->has_tacho
         && (cfg->orders_from == GR_ORDERS_FROM_TACHO || cfg->orders_from == GR_ORDERS_FROM_AUTO)) {
-        int rc = tacho_speed(rec, cfg, r, ratio);
+        int rc = tacho_speed(rec, cfg, tacho_range, r, ratio);
         if (rc != GR_OK)
             return rc;
     } else if (cfg->orders_from == GR_ORDERS_FROM_NOMINAL) {
@@ -747,7 +793,22 @@ gr_analysis_create(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analy
     if (rc == GR_OK && r->resampled
         && !(a->rs = gr_resample_create(rec->fs_hz, r->fs_hz, rec->nch, feed, a)))
         rc = GR_EINVAL;
-    if (rc == GR_OK && !(rd = gr_recording_reader_open(rec)))
+    /* The tachometer read beside the analysed channels when its range will be wanted. */
+    gr_recording *rd_rec = NULL;
+    a->tacho_in_pass =
+        rec->has_tacho && rec->nch < GR_REC_MAX_CHANNELS
+        && (isnan(rec->tacho_level_V) || isnan(rec->tacho_hysteresis_V))
+        && (cfg->orders_from == GR_ORDERS_FROM_TACHO || cfg->orders_from == GR_ORDERS_FROM_AUTO);
+    if (rc == GR_OK && a->tacho_in_pass) {
+        if (!(rd_rec = gr_malloc(sizeof *rd_rec)))
+            rc = gr_error(GR_ENOMEM, "out of memory: '%s'", rec->path);
+        else {
+            *rd_rec = *rec;
+            rd_rec->ch[rec->nch] = rec->tacho;
+            rd_rec->nch = rec->nch + 1;
+        }
+    }
+    if (rc == GR_OK && !(rd = gr_recording_reader_open(rd_rec ? rd_rec : rec)))
         rc = GR_EIO;
     if (rc == GR_OK)
         rc = read_all(a, rec, rd);
@@ -763,7 +824,7 @@ gr_analysis_create(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analy
         rc = gr_spectrum_result(a->raw[c], GR_SPEC_AMP_PEAK, amp + c * nb, nb);
     double ratio = 1.0;
     if (rc == GR_OK)
-        rc = label_speed(rec, cfg, amp, nb, r, &ratio);
+        rc = label_speed(rec, cfg, amp, nb, a->tacho_in_pass ? a->tacho_range : NULL, r, &ratio);
     gr_harmonics_cfg hc = GR_HARMONICS_DEFAULTS(cfg->mesh_hz * ratio, cfg->shaft_hz * ratio);
     hc.orders = cfg->orders;
     hc.sidebands = cfg->sidebands;
@@ -834,6 +895,7 @@ gr_analysis_create(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analy
         }
     free(amp);
     gr_recording_reader_close(rd);
+    free(rd_rec); /* after the reader, which points at it */
     if (rc != GR_OK) {
         gr_analysis_destroy(a);
         return rc;

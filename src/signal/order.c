@@ -157,6 +157,99 @@ gr_order_tacho_profile(const double *times, size_t count, int pulses_per_rev, do
     return m;
 }
 
+/* ---- time of a shaft angle, over windows of pulses ---- */
+
+struct gr_angle_clock {
+    const double *times; /* the caller's */
+    size_t count;
+    double rpp;    /* revolutions a pulse */
+    double *ang;   /* the window's angles */
+    size_t k0, nw; /* its pulses k0 .. k0 + nw - 1 */
+    gr_spline *ta;
+    double lo, hi; /* the angles it may give (EDGE pulses to spare, but at the true ends) */
+};
+
+gr_angle_clock *
+gr_angle_clock_create(const double *times, size_t count, double revs_per_pulse)
+{
+    if (!times || count < 3 || !(revs_per_pulse > 0)) {
+        gr_error(GR_EINVAL, "angle clock: %zu pulses of %g revolutions: '%s'", count,
+                 revs_per_pulse, "order");
+        return NULL;
+    }
+    gr_angle_clock *c = gr_calloc(1, sizeof *c);
+    if (c)
+        c->ang = gr_malloc(GR_ORDER_PULSE_WINDOW * sizeof *c->ang);
+    if (!c || !c->ang) {
+        gr_angle_clock_destroy(c);
+        gr_error(GR_ENOMEM, "out of memory for order tracking: '%s'", "order");
+        return NULL;
+    }
+    c->times = times;
+    c->count = count;
+    c->rpp = revs_per_pulse;
+    return c;
+}
+
+void
+gr_angle_clock_destroy(gr_angle_clock *c)
+{
+    if (!c)
+        return;
+    free(c->ang);
+    gr_numeric_spline_destroy(c->ta);
+    free(c);
+}
+
+size_t
+gr_angle_clock_bytes(void)
+{
+    /* The window's angles and its spline (GSL keeps 6 doubles a point). */
+    return sizeof(gr_angle_clock) + 7 * GR_ORDER_PULSE_WINDOW * sizeof(double);
+}
+
+/* The window holding angle a [revolutions]: a spline through GR_ORDER_PULSE_WINDOW pulses
+ * (all of them when fewer) that gives a with EDGE pulses to spare, but at the ends. */
+static int
+clock_window(gr_angle_clock *c, double a)
+{
+    size_t W = GR_ORDER_PULSE_WINDOW, E = GR_ORDER_EDGE, n = c->count;
+    double kf = floor(a / c->rpp);
+    size_t k = kf > 0 ? (size_t)kf : 0;
+    size_t k0 = k > E ? k - E : 0;
+    if (n <= W || k0 + W > n)
+        k0 = n > W ? n - W : 0;
+    size_t nw = n - k0 < W ? n - k0 : W;
+    gr_numeric_spline_destroy(c->ta);
+    for (size_t i = 0; i < nw; i++)
+        c->ang[i] = (double)(k0 + i) * c->rpp;
+    c->ta = gr_numeric_spline_create(c->ang, c->times + k0, nw);
+    if (!c->ta)
+        return gr_error_code();
+    c->k0 = k0;
+    c->nw = nw;
+    c->lo = k0 == 0 ? c->ang[0] : c->ang[E];
+    c->hi = k0 + nw == n ? c->ang[nw - 1] : c->ang[nw - 1 - E];
+    return GR_OK;
+}
+
+int
+gr_angle_clock_time(gr_angle_clock *c, double a, double *time)
+{
+    double last = (double)(c->count - 1) * c->rpp;
+    if (!(a >= 0 && a <= last)) {
+        *time = NAN;
+        return GR_OK;
+    }
+    if (!c->ta || a > c->hi || a < c->lo) {
+        int rc = clock_window(c, a);
+        if (rc != GR_OK)
+            return rc;
+    }
+    *time = gr_numeric_spline_eval(c->ta, a);
+    return GR_OK;
+}
+
 /* ---- order tracking, streamed ---- */
 
 struct gr_order_tracker {
@@ -171,13 +264,9 @@ struct gr_order_tracker {
     double *u;      /* sample positions of the points of one drain */
     double *y;      /* one channel's values there */
     size_t ucap;
-    size_t next, total; /* the next angle point, and how many in all */
-    /* t(angle) over pulses k0 .. k0 + nw - 1 */
-    double *ang;
-    size_t k0, nw;
-    gr_spline *ta;
-    double ta_hi;  /* the last angle this window may give (EDGE pulses to spare) */
-    gr_spline *xs; /* the chunk's spline, refitted per chunk and channel */
+    size_t next, total;    /* the next angle point, and how many in all */
+    gr_angle_clock *clock; /* t(angle) over windows of pulses */
+    gr_spline *xs;         /* the chunk's spline, refitted per chunk and channel */
 };
 
 size_t
@@ -193,46 +282,14 @@ gr_order_tracker_bytes(const gr_order_tracker *t)
      * window's angles, and the two splines' storage (GSL keeps 6 doubles a point: the
      * points, the second derivatives and its tridiagonal system). */
     return sizeof *t + (t->nch + 1) * GR_ORDER_CHUNK * sizeof(double) + 2 * t->ucap * sizeof(double)
-           + GR_ORDER_PULSE_WINDOW * sizeof(double)
-           + 6 * (GR_ORDER_CHUNK + GR_ORDER_PULSE_WINDOW) * sizeof(double);
-}
-
-/* The pulse window holding angle a [revolutions]: a spline through GR_ORDER_PULSE_WINDOW
- * pulses (all of them when fewer) that gives a with EDGE pulses to spare, but at the ends. */
-static int
-pulse_window(gr_order_tracker *t, double a)
-{
-    size_t W = GR_ORDER_PULSE_WINDOW, E = GR_ORDER_EDGE, n = t->cfg.count;
-    double ppr = t->cfg.pulses_per_rev;
-    size_t k = (size_t)floor(a * ppr);
-    size_t k0 = k > E ? k - E : 0;
-    if (n <= W || k0 + W > n)
-        k0 = n > W ? n - W : 0;
-    size_t nw = n - k0 < W ? n - k0 : W;
-    gr_numeric_spline_destroy(t->ta);
-    for (size_t i = 0; i < nw; i++)
-        t->ang[i] = (double)(k0 + i) / ppr;
-    t->ta = gr_numeric_spline_create(t->ang, t->cfg.times + k0, nw);
-    if (!t->ta)
-        return gr_error_code();
-    t->k0 = k0;
-    t->nw = nw;
-    t->ta_hi = k0 + nw == n ? t->ang[nw - 1] : t->ang[nw - 1 - E];
-    return GR_OK;
+           + 6 * GR_ORDER_CHUNK * sizeof(double) + gr_angle_clock_bytes();
 }
 
 /* The time [s] of angle point j. */
 static int
 point_time(gr_order_tracker *t, size_t j, double *time)
 {
-    double a = (double)j / (double)t->cfg.points;
-    if (!t->ta || a > t->ta_hi) {
-        int rc = pulse_window(t, a);
-        if (rc != GR_OK)
-            return rc;
-    }
-    *time = gr_numeric_spline_eval(t->ta, a);
-    return GR_OK;
+    return gr_angle_clock_time(t->clock, (double)j / (double)t->cfg.points, time);
 }
 
 gr_order_tracker *
@@ -254,9 +311,9 @@ gr_order_tracker_create(const gr_order_track_cfg *cfg, gr_order_sink sink, void 
     if (t) {
         t->buf = gr_malloc(cfg->nch * GR_ORDER_CHUNK * sizeof *t->buf);
         t->pos = gr_malloc(GR_ORDER_CHUNK * sizeof *t->pos);
-        t->ang = gr_malloc(GR_ORDER_PULSE_WINDOW * sizeof *t->ang);
+        t->clock = gr_angle_clock_create(cfg->times, cfg->count, 1.0 / cfg->pulses_per_rev);
     }
-    if (!t || !t->buf || !t->pos || !t->ang) {
+    if (!t || !t->buf || !t->pos || !t->clock) {
         gr_order_tracker_destroy(t);
         gr_error(GR_ENOMEM, "out of memory for order tracking: '%s'", "order");
         return NULL;
@@ -278,8 +335,7 @@ gr_order_tracker_destroy(gr_order_tracker *t)
     free(t->pos);
     free(t->u);
     free(t->y);
-    free(t->ang);
-    gr_numeric_spline_destroy(t->ta);
+    gr_angle_clock_destroy(t->clock);
     gr_numeric_spline_destroy(t->xs);
     free(t);
 }

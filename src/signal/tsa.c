@@ -6,7 +6,9 @@
  * conditions disturb only its first and last few intervals), then the chunk keeps its last
  * 2 EDGE samples and fills again. A revolution's points are added to the sums once all of
  * them are in, so only whole revolutions count. With a speed profile u_j = fs t(j / points),
- * t(angle) a natural cubic spline through the pulses (angle 0 at the first); beyond the last
+ * t(angle) a natural cubic spline through the pulses (angle 0 at the first), taken over
+ * windows of pulses (order.h's gr_angle_clock, the order tracker's): memory flat in the
+ * recording's length, pulses and all but the caller's array of their times. Beyond the last
  * pulse it is NaN and no point is taken.
  *
  * Indicators. Each order m's cosine and sine parts over the revolution,
@@ -18,6 +20,7 @@
 #include "gearrig/alloc.h"
 #include "gearrig/error.h"
 #include "gearrig/numeric.h"
+#include "gearrig/order.h"
 #include "gearrig/units.h"
 
 #include <math.h>
@@ -25,8 +28,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define CHUNK 16384
-#define EDGE 16
+/* The order tracker's chunk (order.h): GSL's spline fit mallocs its tridiagonal workspace,
+ * 4 doubles a point, at every fit, and at 16384 points (128 KiB, glibc's trim threshold) the
+ * heap grew and shrank at every chunk; at 4096 it stays. */
+#define CHUNK GR_ORDER_CHUNK
+#define EDGE GR_ORDER_EDGE
 
 struct gr_tsa {
     gr_tsa_cfg cfg;
@@ -38,8 +44,9 @@ struct gr_tsa {
     double *rev;    /* the revolution being filled */
     double *sum;
     size_t revs;
-    gr_spline *ta; /* time [s] of an angle [revolutions], NULL when steady */
-    bool past_end; /* the profile's last pulse is behind */
+    gr_angle_clock *ta; /* time [s] of an angle [revolutions], NULL when steady */
+    gr_spline *xs;      /* the chunk's spline, refitted per chunk */
+    bool past_end;      /* the profile's last pulse is behind */
 };
 
 /* Sample position of angle point j. */
@@ -48,7 +55,11 @@ point_pos(const gr_tsa *t, long long j)
 {
     if (!t->ta)
         return (double)j * t->step;
-    return gr_numeric_spline_eval(t->ta, (double)j / (double)t->cfg.points) * t->cfg.fs_hz;
+    double time = NAN;
+    if (gr_angle_clock_time(t->ta, (double)j / (double)t->cfg.points, &time) != GR_OK)
+        return NAN; /* no memory for a window's spline: taken as the end (cannot happen at
+                       create, which fits the first window) */
+    return time * t->cfg.fs_hz;
 }
 
 gr_tsa *
@@ -74,18 +85,16 @@ gr_tsa_create(const gr_tsa_cfg *cfg)
         return NULL;
     }
     t->cfg = *cfg;
-    t->cfg.times = NULL;
     t->step = cfg->fs_hz / ((double)cfg->points * cfg->shaft_hz);
     /* Start on a whole revolution at least EDGE samples in, clear of the spline's end. */
     double per_rev = t->step * (double)cfg->points;
     t->next = (long long)cfg->points * (long long)ceil(EDGE / per_rev);
+    double first = NAN; /* the first window fitted now: a bad profile fails here */
     if (cfg->times) {
-        double *ang = gr_malloc(cfg->count * sizeof *ang);
-        if (ang) {
-            for (size_t k = 0; k < cfg->count; k++)
-                ang[k] = (double)k * cfg->revs_per_pulse;
-            t->ta = gr_numeric_spline_create(ang, cfg->times, cfg->count);
-            free(ang);
+        t->ta = gr_angle_clock_create(cfg->times, cfg->count, cfg->revs_per_pulse);
+        if (t->ta && gr_angle_clock_time(t->ta, 0, &first) != GR_OK) {
+            gr_angle_clock_destroy(t->ta);
+            t->ta = NULL;
         }
         if (!t->ta) {
             gr_tsa_destroy(t);
@@ -109,7 +118,8 @@ gr_tsa_destroy(gr_tsa *t)
     free(t->pos);
     free(t->rev);
     free(t->sum);
-    gr_numeric_spline_destroy(t->ta);
+    gr_angle_clock_destroy(t->ta);
+    gr_numeric_spline_destroy(t->xs);
     free(t);
 }
 
@@ -121,9 +131,12 @@ drain(gr_tsa *t)
         return GR_OK;
     for (size_t i = 0; i < t->len; i++)
         t->pos[i] = (double)(t->base + (long long)i);
-    gr_spline *sp = gr_numeric_spline_create(t->pos, t->buf, t->len);
-    if (!sp)
-        return GR_ENOMEM;
+    if (!t->xs && !(t->xs = gr_numeric_spline_create(t->pos, t->buf, t->len)))
+        return gr_error_code();
+    int rc = gr_numeric_spline_refit(t->xs, t->pos, t->buf, t->len);
+    if (rc != GR_OK)
+        return rc;
+    gr_spline *sp = t->xs;
     double hi = (double)(t->base + (long long)t->len - 1 - EDGE);
     size_t P = t->cfg.points;
     while (!t->past_end) {
@@ -142,7 +155,6 @@ drain(gr_tsa *t)
             t->revs++;
         }
     }
-    gr_numeric_spline_destroy(sp);
     return GR_OK;
 }
 
@@ -189,6 +201,8 @@ gr_tsa_result(const gr_tsa *t, double *avg, size_t *revs)
     c.sum = sum;
     c.pos = pos;
     int rc = drain(&c);
+    if (c.xs != t->xs) /* fitted by the copy (none yet in t); t's own is refitted before use */
+        gr_numeric_spline_destroy(c.xs);
     if (rc == GR_OK && c.revs == 0)
         rc = gr_error(GR_EINVAL, "tsa: not one whole revolution (%.4g s at %g Hz): '%s'",
                       (double)(t->base + (long long)t->len) / t->cfg.fs_hz, t->cfg.shaft_hz, "tsa");
