@@ -833,6 +833,58 @@ test_speed_options_are_checked_and_nominal_agrees_on_the_stand_ins(void **state)
     gr_json_destroy(b);
 }
 
+/* The tacho-less profile written out: the committed run-up stand-in (rigdata/runup-gmbp.ini,
+ * mk/runup.c: 600 -> 900 rpm linearly over 20 s, no tachometer) through --orders-from ridge
+ * (the search widened to +-25 % of the stated 750 rpm) gives speed.profile {source "ridge",
+ * t_s, rpm}, each rpm within 2 % (the issue's tacho-less figure) of the closed form
+ * 600 + 300 t / 20 at its time, the times increasing inside the record and spanning it but
+ * for half a frame at either end; one point a kept frame. The steady estimate has none. */
+static double
+elem(const gr_json *arr, size_t i)
+{
+    double v = NAN;
+    assert_true(gr_json_number(gr_json_at(arr, i), &v));
+    return v;
+}
+
+static void
+test_the_ridge_speed_profile_is_written_in_json(void **state)
+{
+    (void)state;
+    tu_result rr = tu_run("analyze", "--json", "--orders-from", "ridge", "--speed-search", "0.25",
+                          "rigdata/runup-gmbp.ini", NULL);
+    if (rr.status != 0)
+        fail_msg("exit %d: %s", rr.status, rr.err);
+    gr_json *a = gr_json_parse(rr.out);
+    tu_run_free(&rr);
+    assert_non_null(a);
+    const gr_json *sp = gr_json_get(a, "speed"), *pr = gr_json_get(sp, "profile");
+    assert_string_equal(gr_json_string(gr_json_get(pr, "source")), "ridge");
+    assert_string_equal(gr_json_string(gr_json_get(pr, "shaft")), "pinion");
+    const gr_json *ts = gr_json_get(pr, "t_s"), *rpm = gr_json_get(pr, "rpm");
+    size_t n = gr_json_size(ts);
+    assert_int_equal(gr_json_size(rpm), n);
+    assert_int_equal(num(pr, "points"), (double)n);
+    assert_int_equal(num(gr_json_get(sp, "ridge"), "frames_used"), (double)n);
+    assert_true(n > 100);
+    double worst = 0, prev = -1;
+    for (size_t i = 0; i < n; i++) {
+        double t = elem(ts, i), v = elem(rpm, i);
+        assert_true(t > prev && t < 20);
+        prev = t;
+        worst = fmax(worst, fabs(v / (600 + 300 * t / 20) - 1));
+    }
+    print_message("ridge profile in JSON: %zu points, %.3f-%.3f s, within %.2e of 600 + 15 t\n",
+                  n, elem(ts, 0), prev, worst);
+    assert_true(worst < 0.02);
+    assert_true(elem(ts, 0) < 1 && prev > 19);
+    gr_json_destroy(a);
+    gr_json *b = run_json("rigdata/gmbp-1.ini", "--orders-from=estimate");
+    const gr_json *np = gr_json_get(gr_json_get(b, "speed"), "profile");
+    assert_true(np && !gr_json_get(np, "source")); /* present, and null */
+    gr_json_destroy(b);
+}
+
 /* --tsa on a stand-in with a gear config: per channel tsa {pinion, wheel} with every
  * indicator key; the pinion has 30 teeth, the wheel the config's (Table 1: 36), and a 2 s
  * record holds 2 s x 12.5 rev/s = 25 pinion revolutions (at most; the first is skipped
@@ -921,6 +973,7 @@ main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_compare_names_each_recordings_analysis_parameters),
+        cmocka_unit_test(test_the_ridge_speed_profile_is_written_in_json),
         cmocka_unit_test(test_tsa_json_gives_both_shafts_indicators),
         cmocka_unit_test(test_speed_options_are_checked_and_nominal_agrees_on_the_stand_ins),
         cmocka_unit_test(test_analyze_json_reads_a_float_wav_with_the_papers_settings),

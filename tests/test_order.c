@@ -132,6 +132,31 @@ test_a_flat_tacho_gives_no_speed(void **state)
  * 1.5 within 1 %; what is left after the mesh orders is the noise the average leaves (0.01
  * / sqrt(~245)), so ER = RMS(d) / RMS(y) < 0.01 with RMS(y) = sqrt(1.25 / 2). A TSA at a
  * steady speed smears the mesh orders out (ER above 1). */
+/* The speed profile the analysis keeps (analysis.h: the tachometer's per revolution, the
+ * ridge's per frame) against the run-up's closed form n(t) = n0 + (n1 - n0) t / T, at each
+ * of its times: within tol, and spanning the record less a revolution or a frame at the
+ * ends. (For a linear ramp the mean over a revolution or a frame centred on t is n(t) to
+ * (dn/dt dt)^2 / (12 n^2), ~1e-5 here; a frame's estimate is a harmonic-sum peak refined
+ * to a fraction of a bin.) */
+static void
+check_profile(const gr_analysis_result *res, int source, double tol)
+{
+    assert_int_equal(res->profile_source, source);
+    assert_non_null(res->profile_t_s);
+    assert_true(res->profile_n > 100);
+    double worst = 0;
+    for (size_t i = 0; i < res->profile_n; i++) {
+        double t = res->profile_t_s[i], want = 60 * (N0 + (N1 - N0) * t / T_S);
+        assert_true(t > 0 && t < T_S && (i == 0 || t > res->profile_t_s[i - 1]));
+        worst = fmax(worst, fabs(res->profile_rpm[i] / want - 1));
+    }
+    print_message("%s profile: %zu points %.3f-%.3f s, within %.2e of the closed form\n",
+                  source == GR_ORDERS_FROM_TACHO ? "tacho" : "ridge", res->profile_n,
+                  res->profile_t_s[0], res->profile_t_s[res->profile_n - 1], worst);
+    assert_true(worst < tol);
+    assert_true(res->profile_t_s[0] < 1.0 && res->profile_t_s[res->profile_n - 1] > T_S - 1.0);
+}
+
 static void
 check_run_up_tsa(const gr_analysis_result *res, int profile)
 {
@@ -191,6 +216,8 @@ check_sidecar_run_up(int ppr)
     const gr_analysis_result *res = gr_analysis_get(an);
     assert_int_equal(res->speed.source, GR_ORDERS_FROM_TACHO);
     check_run_up_tsa(res, GR_ORDERS_FROM_TACHO);
+    check_profile(res, GR_ORDERS_FROM_TACHO, 1e-3); /* one value a revolution: ~249 */
+    assert_true(res->profile_n >= 248 && res->profile_n <= 250);
     /* Pulses from 1/4 revolution on (the rising middle of 1 - cos): the mean over the
      * pulses' span is within 0.2 % of 750, the extremes within 0.5 % of 600 and 900 (the
      * first and last revolutions' means lie half a revolution inside). */
@@ -255,6 +282,8 @@ test_a_run_up_without_a_tachometer_is_order_tracked_along_the_ridge(void **state
     assert_int_equal(gr_analysis_create(&rec, &cfg, &an), GR_OK);
     const gr_analysis_result *res = gr_analysis_get(an);
     check_run_up_tsa(res, GR_ORDERS_FROM_RIDGE);
+    check_profile(res, GR_ORDERS_FROM_RIDGE, 0.02); /* the tacho-less figure */
+    assert_int_equal(res->profile_n, res->speed.ridge_kept);
     const gr_speed_info *sp = &res->speed;
     print_message("ridge: %zu of %zu frames, rpm %.2f (%.2f-%.2f)\n", sp->ridge_kept,
                   sp->ridge_frames, sp->rpm_mean, sp->rpm_min, sp->rpm_max);

@@ -140,6 +140,14 @@ typedef struct {
                           * the ridge's profile a virtual tachometer's, 8 a pinion
                           * revolution (GR_RIDGE_PULSES_PER_REV) */
     size_t tacho_count;
+    /* The speed profile that drives the order spectrum or the TSA, the pinion's [rpm] against
+     * time [s] (owned, profile_n values, NULL without): the tachometer's mean over each
+     * whole revolution (pulses k ppr to (k + 1) ppr) at its middle time, or the ridge's kept
+     * frames at their middle times. profile_source names it: GR_ORDERS_FROM_TACHO or
+     * GR_ORDERS_FROM_RIDGE, GR_ORDERS_FROM_AUTO (0) when there is none. */
+    gr_orders_from profile_source;
+    double *profile_t_s, *profile_rpm;
+    size_t profile_n;
     size_t order_points_per_rev, order_revs_per_block, order_averages;
     size_t order_tracker_bytes; /* the streamed tracker's working memory (order.h) */
     char warnings[GR_ANALYSIS_MAX_WARNINGS][320];

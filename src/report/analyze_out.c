@@ -184,6 +184,27 @@ ridge_json(gr_json *sj, const gr_speed_info *sp)
     gr_json_add_string(o, "ends", "straight line at the profile's end slope");
 }
 
+/* The speed profile that drives the order spectrum or the TSA (analysis.h), null without:
+ * its source (the tachometer's revolutions or the ridge's frames) and the pinion's rpm at
+ * each time. */
+static void
+profile_json(gr_json *sj, const gr_analysis_result *a)
+{
+    if (!a->profile_t_s) {
+        gr_json_add_null(sj, "profile");
+        return;
+    }
+    gr_json *o = gr_json_add_object(sj, "profile");
+    gr_json_add_string(o, "source", speed_source(a->profile_source));
+    gr_json_add_string(o, "shaft", "pinion");
+    gr_json_add_string(o, "at", a->profile_source == GR_ORDERS_FROM_TACHO
+                                    ? "each whole revolution's middle time (its mean speed)"
+                                    : "each kept frame's middle time");
+    gr_json_add_int(o, "points", (long)a->profile_n);
+    gr_json_add_numbers(o, "t_s", a->profile_t_s, a->profile_n);
+    gr_json_add_numbers(o, "rpm", a->profile_rpm, a->profile_n);
+}
+
 /* The recording, the analysis parameters and the speed: the document's first keys. */
 static void
 recording_json(gr_json *root, const gr_analyze_out *r)
@@ -225,6 +246,7 @@ recording_json(gr_json *root, const gr_analyze_out *r)
     gr_json_add_bool(sj, "orders_labelled", sp->labelled);
     gr_json_add_string(sj, "reason", sp->labelled ? NULL : sp->reason);
     ridge_json(sj, sp);
+    profile_json(sj, r->a);
     if (rec->gear[0]) {
         gr_json_add_string(root, "gear", rec->gear);
         gr_json_add_string(root, "condition", rec->condition);
@@ -380,6 +402,17 @@ gr_analyze_out_text(const gr_analyze_out *r, FILE *f)
                 gr_rpm_to_mesh_hz(r->teeth, sp->rpm_mean));
     if (sp->ridge)
         ridge_text(f, sp);
+    if (r->a->profile_t_s) { /* its own range: with the ridge for the TSA alone, sp is not it */
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < r->a->profile_n; i++) {
+            lo = fmin(lo, r->a->profile_rpm[i]);
+            hi = fmax(hi, r->a->profile_rpm[i]);
+        }
+        fprintf(f, "speed profile (%s): %zu points, %.2f-%.2f rpm over %.4g-%.4g s (in --json: "
+                   "speed.profile)\n\n",
+                speed_source(r->a->profile_source), r->a->profile_n, lo, hi, r->a->profile_t_s[0],
+                r->a->profile_t_s[r->a->profile_n - 1]);
+    }
     for (size_t c = 0; c < rec->nch; c++) {
         for (int pass = 0; pass < (r->cfg.denoise ? 2 : 1); pass++)
             pass_text(f, r, c, pass);

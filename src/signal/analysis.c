@@ -131,6 +131,8 @@ gr_analysis_destroy(gr_analysis *a)
     }
     gr_resample_destroy(a->rs);
     free(a->r.tacho_times);
+    free(a->r.profile_t_s);
+    free(a->r.profile_rpm);
     free(a);
 }
 
@@ -392,6 +394,13 @@ tacho_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *r
         lo = fmin(lo, rpm[i]);
         hi = fmax(hi, rpm[i]);
     }
+    /* The profile kept: one value a whole revolution (the means over each pulse's next
+     * revolution overlap ppr-fold), the pinion's. */
+    size_t ppr = (size_t)rec->tacho_ppr, np = 0;
+    for (size_t i = 0; i < m; i += ppr, np++) {
+        tm[np] = tm[i];
+        rpm[np] = rpm[i] * to_pinion;
+    }
     double revs = (double)(count - 1) / rec->tacho_ppr;
     sp->source = GR_ORDERS_FROM_TACHO;
     sp->rpm_mean = 60 * revs / (t[count - 1] - t[0]) * to_pinion;
@@ -401,8 +410,13 @@ tacho_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, const double *r
     *ratio = sp->rpm_mean / sp->nominal_rpm;
     r->tacho_times = t;
     r->tacho_count = count;
-    free(tm);
-    free(rpm);
+    free(r->profile_t_s);
+    free(r->profile_rpm);
+    r->profile_source = GR_ORDERS_FROM_TACHO;
+    double *stm = gr_realloc(tm, np * sizeof *tm), *srpm = gr_realloc(rpm, np * sizeof *rpm);
+    r->profile_t_s = stm ? stm : tm; /* shrunk to what is kept; as it was when that fails */
+    r->profile_rpm = srpm ? srpm : rpm;
+    r->profile_n = np;
     return GR_OK;
 }
 
@@ -482,6 +496,13 @@ ridge_speed(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis_res
     free(r->tacho_times);
     r->tacho_times = t;
     r->tacho_count = count;
+    free(r->profile_t_s); /* the ridge's profile, taken over from p */
+    free(r->profile_rpm);
+    r->profile_source = GR_ORDERS_FROM_RIDGE;
+    r->profile_t_s = p.t_s;
+    r->profile_rpm = p.rpm;
+    r->profile_n = p.n;
+    p.t_s = p.rpm = NULL;
     if (label) {
         sp->source = GR_ORDERS_FROM_RIDGE;
         sp->rpm_mean = p.rpm_mean;
