@@ -608,7 +608,9 @@ order_harmonics(const gr_recording *rec, const gr_analysis_cfg *cfg, gr_analysis
         gr_harmonics oh;
         gr_harmonics_cfg hc = GR_HARMONICS_DEFAULTS(z1 * to_pinion, to_pinion);
         hc.orders = cfg->orders;
-        hc.sidebands = cfg->sidebands;
+        /* Only the orders' peaks are read from it (amp_order_peak): no sidebands, whose
+         * detection thresholds (some 15 ms each, gr_detect_ratio) would be thrown away. */
+        hc.sidebands = 0;
         hc.speed_tol = 0;
         hc.band_hz = (double)P / 2;
         hc.dof = gr_detect_welch_dof(P * R, P * R - (size_t)llround(cfg->overlap * (double)(P * R)),
