@@ -101,7 +101,8 @@ double gr_ode_time(const gr_ode *o);
 
 /* The check of ode.c's own vector kernels (its header says why it has them) against the
  * SUNDIALS serial ones on vectors of n values, every special case of coefficients and
- * aliasing: how many results differ in any bit (0 when all agree), or -1 when the check
+ * aliasing, and of its error weights against the serial operations CVODE's own weights are
+ * made of: how many results differ in any bit (0 when all agree), or -1 when the check
  * could not be set up. For the tests. */
 int gr_ode_vector_ops_check(size_t n);
 void gr_ode_get_stats(const gr_ode *o, gr_ode_stats *out);

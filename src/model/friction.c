@@ -92,10 +92,33 @@ gr_friction_xu_authors(double p_h_gpa, double sr, double eta_mpa_s, double v_e_m
         s_c = s_um;
         exp_s_c = exp(s_um);
     }
+    /* The factors of the contact's position (SR, V_e and R depend on where the contact is,
+     * not on its load), kept for the last few positions: the corrector evaluates the
+     * right-hand side two or three times at the same time, so at the same positions (one
+     * a loaded pair), and three of Xu's four powers come back unchanged. Same calls, same
+     * values. One cache per thread. */
+    enum { NPOS = 4 };
+    static _Thread_local struct {
+        double sr, v_e, r, pow_sr, pow_ve, pow_r;
+    } pos[NPOS];
+    static _Thread_local unsigned pos_next, pos_used;
+    unsigned k = 0;
+    while (k < pos_used && !(pos[k].sr == sr && pos[k].v_e == v_e_m_s && pos[k].r == r_m))
+        k++;
+    if (k == pos_used) {
+        k = pos_next;
+        pos_next = (pos_next + 1) % NPOS;
+        pos_used += pos_used < NPOS;
+        pos[k].sr = sr;
+        pos[k].v_e = v_e_m_s;
+        pos[k].r = r_m;
+        pos[k].pow_sr = pow(fabs(sr), b[2]);
+        pos[k].pow_ve = pow(v_e_m_s, b[5]);
+        pos[k].pow_r = pow(r_m, b[7]);
+    }
     double x = fabs(sr) * p_h_gpa * log10_eta_c;
     double f = b[0] + b[3] * x + b[4] * exp(-x) + b[8] * exp_s_c;
-    return exp(f) * pow(p_h_gpa, b[1]) * pow(fabs(sr), b[2]) * pow(v_e_m_s, b[5]) * pow_eta_c
-           * pow(r_m, b[7]);
+    return exp(f) * pow(p_h_gpa, b[1]) * pos[k].pow_sr * pos[k].pow_ve * pow_eta_c * pos[k].pow_r;
 }
 
 /* ---- SI boundary ---- */

@@ -47,6 +47,7 @@ struct gr_ode {
     gr_ode_rhs_fn f;
     gr_ode_root_fn g;
     void *user;
+    double rtol;
     size_t nroots;
     int *roots;
     double t;
@@ -425,6 +426,8 @@ use_fast_ops(N_Vector v)
     ops->nvscaleaddmulti = fast_scaleaddmulti;
 }
 
+static int error_weights(N_Vector y, N_Vector w, void *data);
+
 int
 gr_ode_vector_ops_check(size_t n)
 {
@@ -519,6 +522,20 @@ gr_ode_vector_ops_check(size_t n)
             N_VScaleAddMulti(ny, c, b[0], yb, alias ? yb : zb3);
             SAME();
         }
+    /* error_weights against cvEwtSetSV's sequence of serial operations: |y|, rtol |y| +
+     * atol, the inverse. */
+    for (int r = 0; r < 2; r++) {
+        FILL();
+        N_VAbs_Serial(a[2], a[2]);
+        N_VAddConst_Serial(a[2], 1e-3, a[2]); /* atol > 0 */
+        realtype rtol = r == 0 ? 1e-7 : 0.3;
+        N_VAbs_Serial(a[0], a[1]);
+        N_VLinearSum_Serial(rtol, a[1], 1.0, a[2], a[1]);
+        N_VInv_Serial(a[1], a[3]);
+        struct gr_ode fake = {.n = n, .rtol = rtol, .atol = a[2]};
+        bad += error_weights(a[0], b[3], &fake) != 0;
+        bad += memcmp(NV_DATA_S(a[3]), NV_DATA_S(b[3]), n * sizeof(realtype)) != 0;
+    }
 #undef FILL
 #undef SAME
 out:
@@ -535,6 +552,25 @@ rhs_thunk(realtype t, N_Vector y, N_Vector ydot, void *data)
 {
     gr_ode *o = data;
     return o->f(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), o->user);
+}
+
+/* CVODE's error weights 1 / (rtol |y_i| + atol_i), computed at every step: the same
+ * operations as its own cvEwtSetSV (an absolute value, rtol times it plus atol, the inverse,
+ * each rounded alike, so the same weights to the bit) without its five calls into SUNDIALS'
+ * unoptimised vector layer (2.2 % of a simulation's instructions). */
+static int
+error_weights(N_Vector y, N_Vector w, void *data)
+{
+    const gr_ode *o = data;
+    const realtype *yd = NV_DATA_S(y), *ad = NV_DATA_S(o->atol);
+    realtype *wd = NV_DATA_S(w);
+    for (size_t i = 0; i < o->n; i++) {
+        realtype d = o->rtol * fabs(yd[i]) + ad[i];
+        if (!(d > 0.0))
+            return -1; /* as CVODE: a weight must be positive */
+        wd[i] = 1.0 / d;
+    }
+    return 0;
 }
 
 static int
@@ -630,6 +666,7 @@ gr_ode_create(size_t n, gr_ode_rhs_fn f, void *user, const gr_ode_cfg *cfg, doub
     o->f = f;
     o->user = user;
     o->time_name = cfg->time_name;
+    o->rtol = cfg->rtol;
     o->t = t0;
     int rc = GR_ESOLVER;
     if (SUNContext_Create(NULL, &o->ctx) != 0) {
@@ -657,6 +694,7 @@ gr_ode_create(size_t n, gr_ode_rhs_fn f, void *user, const gr_ode_cfg *cfg, doub
         || check(o, CVodeInit(o->cv, rhs_thunk, t0, o->y), "CVodeInit")
         || check(o, CVodeSetUserData(o->cv, o), "CVodeSetUserData")
         || check(o, CVodeSVtolerances(o->cv, cfg->rtol, o->atol), "CVodeSVtolerances")
+        || check(o, CVodeWFtolerances(o->cv, error_weights), "CVodeWFtolerances")
         || check(
             o,
             CVodeSetMaxNumSteps(o->cv, cfg->max_steps ? cfg->max_steps : GR_ODE_DEFAULT_MAX_STEPS),
