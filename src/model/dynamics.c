@@ -372,7 +372,8 @@ int
 gr_dynamics_roots(double t, const double *y, double *g, void *params)
 {
     const gr_dyn_params *p = params;
-    double sa = sin(p->alpha_w_rad), ca = cos(p->alpha_w_rad);
+    double sa, ca;
+    pressure_angle_sincos(p->alpha_w_rad, &sa, &ca); /* the same values, once per step */
     double e = gr_dynamics_error(p, t, NULL);
     double delta = (y[GR_XP] - y[GR_XG]) * sa - (y[GR_YP] - y[GR_YG]) * ca + y[GR_Q] - e;
     bool mesh = p->b_mesh_m > 0.0, bearing = p->b_bearing_m > 0.0;
