@@ -186,6 +186,30 @@ test_sliding_speed_closed_form_equals_the_flank_speed_difference(void **state)
     }
 }
 
+/* The contact without the radii from the gear centres (the dynamics' right-hand side) is
+ * the full one to the bit in every other field, along the whole OSG path and off it. */
+static void
+test_contact_without_radii_is_the_full_contact_in_every_other_field(void **state)
+{
+    (void)state;
+    rig r;
+    load_rig("configs/osg.ini", &r);
+    const gr_pair_geom *g = &r.gs.geom;
+    for (int i = 0; i <= 50; i++) {
+        double u = g->path_start_m + (g->path_end_m - g->path_start_m) * (i - 5) / 40.0;
+        gr_contact a, b;
+        memset(&a, 0, sizeof a); /* the padding too, for the byte comparison below */
+        memset(&b, 0, sizeof b);
+        assert_int_equal(gr_kinematics_contact_at(g, &r.op, &r.mat, u, 700.0, &a), GR_OK);
+        assert_int_equal(gr_kinematics_contact_at_no_radii(g, &r.op, &r.mat, u, 700.0, &b), GR_OK);
+        assert_true(isnan(b.radius_pinion_m) && isnan(b.radius_wheel_m));
+        assert_true(a.radius_pinion_m > 0.0 && a.radius_wheel_m > 0.0);
+        b.radius_pinion_m = a.radius_pinion_m;
+        b.radius_wheel_m = a.radius_wheel_m;
+        assert_memory_equal(&a, &b, sizeof a);
+    }
+}
+
 static void
 test_direction_changes_exactly_at_the_pitch_point_on_the_osg(void **state)
 {
@@ -372,6 +396,7 @@ main(void)
         cmocka_unit_test(test_contact_at_pitch_point_matches_hand_worked_values),
         cmocka_unit_test(test_contact_in_recess_matches_hand_worked_values),
         cmocka_unit_test(test_sliding_speed_closed_form_equals_the_flank_speed_difference),
+        cmocka_unit_test(test_contact_without_radii_is_the_full_contact_in_every_other_field),
         cmocka_unit_test(test_direction_changes_exactly_at_the_pitch_point_on_the_osg),
         cmocka_unit_test(test_direction_never_changes_on_the_gmbp),
         cmocka_unit_test(test_arms_add_up_to_the_line_of_action_on_both_designs),

@@ -99,6 +99,13 @@ int gr_kinematics_contact_at(const gr_pair_geom *g, const gr_operating_point *op
                              const gr_contact_material *mat, double u_m, double normal_load_n,
                              gr_contact *out);
 
+/* The same but for radius_pinion_m and radius_wheel_m (NaN): no friction model uses them,
+ * and their two square roots were 2.6 % of a simulation, at every loaded pair of every
+ * right-hand side. Every other field is gr_kinematics_contact_at's to the bit. */
+int gr_kinematics_contact_at_no_radii(const gr_pair_geom *g, const gr_operating_point *op,
+                                      const gr_contact_material *mat, double u_m,
+                                      double normal_load_n, gr_contact *out);
+
 /* Maximum Hertzian pressure of a line contact in plane strain [Pa]; w [N/m], R [m]. */
 double gr_kinematics_hertz_line_pressure(double load_per_width_n_m, double equivalent_radius_m,
                                          double youngs_modulus_pa, double poisson_ratio);

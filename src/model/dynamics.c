@@ -123,8 +123,8 @@ friction_forces_of(const gr_dyn_params *p, double s, double force_n, bool fricti
             continue;
         double fj_load = st.pair[j].share * force_n; /* signed like F */
         gr_contact c;
-        if (gr_kinematics_contact_at(&p->geom, &p->op, &p->material, st.pair[j].u_m, fabs(fj_load),
-                                     &c)
+        if (gr_kinematics_contact_at_no_radii(&p->geom, &p->op, &p->material, st.pair[j].u_m,
+                                              fabs(fj_load), &c)
             != GR_OK)
             continue;
         double mu = gr_friction_mu(p->friction_model, &p->friction, &c); /* lambda |mu| */

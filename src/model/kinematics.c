@@ -77,10 +77,9 @@ gr_kinematics_hertz_line_pressure(double load_per_width_n_m, double equivalent_r
     return sqrt(load_per_width_n_m * e_star / (GR_PI * equivalent_radius_m));
 }
 
-int
-gr_kinematics_contact_at(const gr_pair_geom *g, const gr_operating_point *op,
-                         const gr_contact_material *mat, double u_m, double normal_load_n,
-                         gr_contact *out)
+static int
+contact_at(const gr_pair_geom *g, const gr_operating_point *op, const gr_contact_material *mat,
+           double u_m, double normal_load_n, bool radii, gr_contact *out)
 {
     double rho1 = g->pitch_from_n1_m + u_m;
     double rho2 = g->line_of_action_m - rho1;
@@ -94,7 +93,10 @@ gr_kinematics_contact_at(const gr_pair_geom *g, const gr_operating_point *op,
         return gr_error(GR_EINVAL, "normal load must be finite and >= 0 [N]: '%g'", normal_load_n);
 
     out->u_m = u_m;
-    gr_geometry_contact_radii(g, u_m, &out->radius_pinion_m, &out->radius_wheel_m);
+    if (radii)
+        gr_geometry_contact_radii(g, u_m, &out->radius_pinion_m, &out->radius_wheel_m);
+    else
+        out->radius_pinion_m = out->radius_wheel_m = NAN;
     out->curvature_pinion_m = rho1;
     out->curvature_wheel_m = rho2;
     out->equivalent_radius_m = rho1 * rho2 / (rho1 + rho2);
@@ -118,6 +120,22 @@ gr_kinematics_contact_at(const gr_pair_geom *g, const gr_operating_point *op,
     out->arm_pinion_m = rho1;
     out->arm_wheel_m = rho2;
     return GR_OK;
+}
+
+int
+gr_kinematics_contact_at(const gr_pair_geom *g, const gr_operating_point *op,
+                         const gr_contact_material *mat, double u_m, double normal_load_n,
+                         gr_contact *out)
+{
+    return contact_at(g, op, mat, u_m, normal_load_n, true, out);
+}
+
+int
+gr_kinematics_contact_at_no_radii(const gr_pair_geom *g, const gr_operating_point *op,
+                                  const gr_contact_material *mat, double u_m, double normal_load_n,
+                                  gr_contact *out)
+{
+    return contact_at(g, op, mat, u_m, normal_load_n, false, out);
 }
 
 void
