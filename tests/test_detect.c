@@ -8,7 +8,11 @@
  *   sum w^2 for w = sin^2: 1/16 over 3/8), so nu = 2K / (1 + (1 - 1/K) / 18);
  * - the false-alarm rate counted on generated white noise (a deterministic generator);
  * - a tone whose frequency wanders by +-0.2 % over the record keeps its mean square A^2/2
- *   (a slow frequency modulation moves power, never changes it).
+ *   (a slow frequency modulation moves power, never changes it);
+ * - the threshold as its definition states it, computed here the plain way: the false-alarm
+ *   bound of detect.c's header on its 400-point median grid, bisected 36 times in ratio
+ *   from [1, 1000] (detect.c finds the crossing with fewer bounds and must give the same
+ *   ratio to the bit).
  */
 #include "testutil.h"
 #include "sigutil.h"
@@ -16,6 +20,7 @@
 #include "gearrig/detect.h"
 #include "gearrig/error.h"
 #include "gearrig/harmonics.h"
+#include "gearrig/numeric.h"
 #include "gearrig/spectrum.h"
 
 #include <math.h>
@@ -83,6 +88,72 @@ false_alarm_rate(size_t K, int spectra, double *sb_rate, size_t *lines)
     *sb_rate = (double)sbc / (double)nsb;
     *lines = nl;
     return (double)claims / (double)nl;
+}
+
+/* The median's grid (detect.c's header): Beta(r, n - r + 1) weights and chi2_nu / nu
+ * quantiles at the midpoints of 400 cells of u = F(m), the n floor bins counted as n / 1.5. */
+static void
+plain_grid(double nu, size_t n_floor, double *q, double *wt)
+{
+    double n = fmax(1, floor((double)n_floor / 1.5)), r = floor(n / 2) + 1, a = r, b = n - r + 1;
+    double sum = 0;
+    for (int i = 0; i < 400; i++) {
+        double u = (i + 0.5) / 400;
+        double lw =
+            (a - 1) * log(u) + (b - 1) * log1p(-u) - (lgamma(a) + lgamma(b) - lgamma(a + b));
+        wt[i] = lw > -40 ? exp(lw) : 0;
+        q[i] = wt[i] > 0 ? gr_numeric_chisq_qinv(1 - u, nu) / nu : 0;
+        sum += wt[i];
+    }
+    for (int i = 0; i < 400; i++)
+        wt[i] /= sum;
+}
+
+/* The bound P(false claim) at ratio t: the largest of M bins raised by the scalloping bound
+ * 1 / W(1/2) against T times the median. */
+static double
+plain_bound(double t, double nu, size_t m_search, const double *q, const double *wt)
+{
+    double scallop = 1.0 / (sin(PI / 2) / (PI / 2 * 0.75)), c = nu * (t / scallop) * (t / scallop);
+    double p = 0;
+    for (int i = 0; i < 400; i++) {
+        if (wt[i] == 0)
+            continue;
+        double one = gr_numeric_chisq_q(c * q[i], nu);
+        p += wt[i] * -expm1((double)m_search * log1p(-one));
+    }
+    return p;
+}
+
+static void
+test_ratio_is_the_plain_bisection_of_the_false_alarm_bound(void **state)
+{
+    (void)state;
+    double nus[] = {2, 5.5, 57.3, 6819.257619186898}, alphas[] = {0.005, 0.05};
+    size_t ms[] = {1, 5, 14}, ns[] = {12, 70};
+    double q[400], wt[400];
+    for (size_t i = 0; i < 4; i++)
+        for (size_t k = 0; k < 2; k++) {
+            plain_grid(nus[i], ns[k], q, wt);
+            for (size_t j = 0; j < 3; j++)
+                for (size_t l = 0; l < 2; l++) {
+                    double lo = 1, hi = 1e3, want = 1;
+                    if (plain_bound(lo, nus[i], ms[j], q, wt) > alphas[l]) {
+                        for (int it = 0; it < 36; it++) {
+                            double mid = sqrt(lo * hi);
+                            if (plain_bound(mid, nus[i], ms[j], q, wt) > alphas[l])
+                                lo = mid;
+                            else
+                                hi = mid;
+                        }
+                        want = hi;
+                    }
+                    double got = gr_detect_ratio(nus[i], ms[j], ns[k], alphas[l]);
+                    if (got != want)
+                        fail_msg("nu %g, M %zu, n %zu, alpha %g: %.17g, the bisection %.17g",
+                                 nus[i], ms[j], ns[k], alphas[l], got, want);
+                }
+        }
 }
 
 static void
@@ -172,6 +243,7 @@ main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_welch_dof_matches_the_closed_form_for_hann_at_half_overlap),
+        cmocka_unit_test(test_ratio_is_the_plain_bisection_of_the_false_alarm_bound),
         cmocka_unit_test(test_false_alarms_on_white_noise_stay_at_or_below_the_stated_rate),
         cmocka_unit_test(test_band_power_reads_a_line_smeared_by_speed_ripple),
         cmocka_unit_test(test_lines_above_fs_over_2_56_are_flagged_in_rolloff),

@@ -513,6 +513,20 @@ test_samples_beyond_the_bound_are_refused_with_their_line_or_frame(void **state)
     write_rec(dir, "d.ini", "d.wav", GR_REC_DOUBLE_WAV, x, 4, 4096);
     refused(dir, "d.wav", NULL, "", two_channels, "d.wav", "beyond");
     tu_assert_contains(gr_error_msg(), "frame 2 (from 0, 0.000488 s), channel 2");
+    /* A float WAV (read as floats and widened by the reader itself): every finite float is
+     * within the bound (3.4e38 times the largest scale a sidecar may give, 1e12) and read
+     * exactly; an infinity is refused at its frame. */
+    double xf[8] = {0, 0, 1, 0.1, 2, 2e20, 3, -3.25};
+    write_rec(dir, "f.ini", "f.wav", GR_REC_FLOAT_WAV, xf, 4, 4096);
+    write_sidecar(tu_path(dir, "fa.ini"), "f.wav", "", two_channels);
+    y = read_all(tu_path(dir, "fa.ini"), &rec, &n);
+    assert_int_equal(n, 4);
+    for (size_t i = 0; i < 8; i++)
+        assert_true(y[i] == (double)(float)xf[i]); /* the float stored, widened exactly */
+    free(y);
+    xf[3] = INFINITY;
+    write_rec(dir, "i.ini", "i.wav", GR_REC_FLOAT_WAV, xf, 4, 4096);
+    refused(dir, "i.wav", NULL, "", two_channels, "i.wav", "non-finite sample at frame 1");
     tu_rmdir(dir);
 }
 

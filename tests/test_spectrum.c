@@ -248,18 +248,21 @@ test_streaming_in_pieces_equals_one_push(void **state)
  * each averaged line against Welch's average computed here directly, block by block, with
  * the mean removed, the periodic Hann window and a DFT summed in long double. The FFT's
  * rounding (about 1e-16 times log2 N of the largest line) bounds the agreement: 1e-12 of
- * the largest line. */
+ * the largest line. The shapes: 50 % and no overlap with nfft and hop multiples of 4 (the
+ * block mean's sums kept as the samples are copied in, spectrum.c), 75 % overlap (a sample
+ * in four blocks) and an odd hop (both summed over the finished block). */
 static void
-test_overlapped_blocks_match_a_direct_welch_average(void **state)
+welch_matches_a_direct_average(size_t nfft, double overlap, size_t nblocks, unsigned seed)
 {
-    (void)state;
-    const size_t nfft = 64, hop = 32, nblocks = 41, n = hop * (nblocks + 1) + 7;
-    su_rng r = {7};
+    size_t hop = nfft - (size_t)llround(overlap * (double)nfft), n = hop * (nblocks - 1) + nfft + 7;
+    su_rng r = {seed};
     double *x = malloc(n * sizeof *x);
     assert_non_null(x);
     for (size_t i = 0; i < n; i++)
         x[i] = su_normal(&r) + 3.0 + sin(0.37 * (double)i);
-    gr_spectrum *s = make(64.0, nfft);
+    gr_spectrum_cfg c = {64.0, nfft, overlap};
+    gr_spectrum *s = gr_spectrum_create(&c);
+    assert_non_null(s);
     for (size_t i = 0; i < n;) { /* in pieces of 1 to 100 samples */
         size_t piece = 1 + (size_t)(su_uniform(&r) * 100);
         if (piece > n - i)
@@ -269,7 +272,9 @@ test_overlapped_blocks_match_a_direct_welch_average(void **state)
     }
     assert_int_equal(gr_spectrum_averages(s), nblocks);
     double *a = peak_spectrum(s);
-    long double ref[33] = {0}, s1 = 0;
+    size_t nb = nfft / 2 + 1;
+    long double *ref = calloc(nb, sizeof *ref), s1 = 0;
+    assert_non_null(ref);
     const long double pi = 3.141592653589793238462643383279502884L;
     for (size_t j = 0; j < nfft; j++)
         s1 += 0.5L - 0.5L * cosl(2 * pi * (long double)j / (long double)nfft);
@@ -279,7 +284,7 @@ test_overlapped_blocks_match_a_direct_welch_average(void **state)
         for (size_t j = 0; j < nfft; j++)
             mean += blk[j];
         mean /= (long double)nfft;
-        for (size_t k = 0; k <= nfft / 2; k++) {
+        for (size_t k = 0; k < nb; k++) {
             long double re = 0, im = 0;
             for (size_t j = 0; j < nfft; j++) {
                 long double w = 0.5L - 0.5L * cosl(2 * pi * (long double)j / (long double)nfft);
@@ -292,16 +297,27 @@ test_overlapped_blocks_match_a_direct_welch_average(void **state)
         }
     }
     double top = 0;
-    for (size_t k = 0; k <= nfft / 2; k++) {
-        bool edge = k == 0 || k == nfft / 2;
+    for (size_t k = 0; k < nb; k++) {
+        bool edge = k == 0 || (nfft % 2 == 0 && k == nfft / 2);
         ref[k] = (edge ? 1 : 2) * sqrtl(ref[k] / (long double)nblocks) / s1;
         top = fmax(top, (double)ref[k]);
     }
-    for (size_t k = 0; k <= nfft / 2; k++)
+    for (size_t k = 0; k < nb; k++)
         assert_true(fabs(a[k] - (double)ref[k]) <= 1e-12 * top);
+    free(ref);
     free(a);
     free(x);
     gr_spectrum_destroy(s);
+}
+
+static void
+test_overlapped_blocks_match_a_direct_welch_average(void **state)
+{
+    (void)state;
+    welch_matches_a_direct_average(64, 0.5, 41, 7);
+    welch_matches_a_direct_average(64, 0.0, 13, 8);
+    welch_matches_a_direct_average(64, 0.75, 29, 9);
+    welch_matches_a_direct_average(66, 0.5, 17, 10); /* hop 33 */
 }
 
 static void

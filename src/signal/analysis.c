@@ -53,6 +53,70 @@ moments_add(moments *m, const double *x, size_t n, size_t stride)
     m->sumsq += q;
 }
 
+typedef double v2d __attribute__((vector_size(2 * sizeof(double)))); /* gcc and clang */
+
+/* moments_add of every channel of n interleaved frames, the same sums to the bit: each
+ * channel's running sums still take its samples one by one in order (a chain of dependent
+ * additions, the loop's limit), but the channels go side by side, two to a vector, so that
+ * their chains overlap instead of following one another. */
+static void
+moments_add_frames(moments *m, const double *x, size_t n, size_t nch)
+{
+    if (n == 0)
+        return;
+    double shift[GR_REC_MAX_CHANNELS], s[GR_REC_MAX_CHANNELS], q[GR_REC_MAX_CHANNELS];
+    for (size_t c = 0; c < nch; c++) {
+        if (m[c].n == 0)
+            m[c].shift = x[c];
+        shift[c] = m[c].shift;
+    }
+    size_t c = 0;
+    for (; c + 4 <= nch; c += 4) {
+        v2d sh0 = {shift[c], shift[c + 1]}, sh1 = {shift[c + 2], shift[c + 3]};
+        v2d s0 = {0, 0}, s1 = {0, 0}, q0 = {0, 0}, q1 = {0, 0};
+        for (size_t i = 0; i < n; i++) {
+            v2d a, b;
+            memcpy(&a, x + i * nch + c, sizeof a);
+            memcpy(&b, x + i * nch + c + 2, sizeof b);
+            a -= sh0;
+            b -= sh1;
+            s0 += a;
+            s1 += b;
+            q0 += a * a;
+            q1 += b * b;
+        }
+        s[c] = s0[0], s[c + 1] = s0[1], s[c + 2] = s1[0], s[c + 3] = s1[1];
+        q[c] = q0[0], q[c + 1] = q0[1], q[c + 2] = q1[0], q[c + 3] = q1[1];
+    }
+    for (; c + 2 <= nch; c += 2) {
+        v2d sh = {shift[c], shift[c + 1]}, s0 = {0, 0}, q0 = {0, 0};
+        for (size_t i = 0; i < n; i++) {
+            v2d a;
+            memcpy(&a, x + i * nch + c, sizeof a);
+            a -= sh;
+            s0 += a;
+            q0 += a * a;
+        }
+        s[c] = s0[0], s[c + 1] = s0[1];
+        q[c] = q0[0], q[c + 1] = q0[1];
+    }
+    for (; c < nch; c++) {
+        double s0 = 0, q0 = 0;
+        for (size_t i = 0; i < n; i++) {
+            double d = x[i * nch + c] - shift[c];
+            s0 += d;
+            q0 += d * d;
+        }
+        s[c] = s0;
+        q[c] = q0;
+    }
+    for (c = 0; c < nch; c++) {
+        m[c].n += (double)n;
+        m[c].sum += s[c];
+        m[c].sumsq += q[c];
+    }
+}
+
 /* RMS about the mean (accelerometers carry offsets that are not vibration). */
 static double
 moments_rms(const moments *m)
@@ -223,8 +287,7 @@ read_all(gr_analysis *a, const gr_recording *rec, gr_rec_reader *rd)
             break;
         /* RMS over the recording at its own rate: a resampler's filter would remove what
          * lies above the new Nyquist frequency (QA: 1.645 resampled, 2.317 at its rate). */
-        for (size_t c = 0; c < rec->nch; c++)
-            moments_add(&a->m_raw[c], buf + c, got, rec->nch);
+        moments_add_frames(a->m_raw, buf, got, rec->nch);
         rc = a->rs ? gr_resample_push(a->rs, buf, got) : feed(a, buf, got);
         if (rc != GR_OK)
             break;

@@ -31,6 +31,7 @@
 #include "gearrig/units.h"
 
 #include <math.h>
+#include <stdbool.h>
 
 #define GRID 400
 /* 1 / W(1/2), W(d) = sin(pi d) / (pi d (1 - d^2)): the most the scalloping correction can
@@ -73,31 +74,136 @@ false_alarm(double t, double nu, double m, const double *q, const double *wt)
     return p;
 }
 
+/* The median's quantile grid of one (nu, n): q[i] the chi2_nu / nu quantile at u_i and wt[i]
+ * its Beta(r, n - r + 1) weight. It does not depend on M, and an analysis asks for several
+ * M at the same nu and n (each harmonic order searches its own width): 400 quantiles (a
+ * root search each, a third of a ratio's cost) are computed once per thread for each. */
+typedef struct {
+    double nu, n;
+    double q[GRID], wt[GRID];
+} median_grid;
+
+static const median_grid *
+grid_of(double nu, double n)
+{
+    static _Thread_local median_grid cache[4];
+    static _Thread_local size_t used, next;
+    for (size_t k = 0; k < used; k++)
+        if (cache[k].nu == nu && cache[k].n == n)
+            return &cache[k];
+    median_grid *g = &cache[next];
+    next = (next + 1) % 4;
+    if (used < 4)
+        used++;
+    g->nu = nu;
+    g->n = n;
+    double r = floor(n / 2) + 1, a = r, b = n - r + 1, sum = 0;
+    double lbeta = lgamma(a) + lgamma(b) - lgamma(a + b);
+    for (int i = 0; i < GRID; i++) {
+        double u = (i + 0.5) / GRID;
+        double lw = (a - 1) * log(u) + (b - 1) * log1p(-u) - lbeta;
+        g->wt[i] = lw > -40 ? exp(lw) : 0;
+        /* F(m) = u: the chi2_nu / nu quantile, from the upper tail 1 - u. */
+        g->q[i] = g->wt[i] > 0 ? gr_numeric_chisq_qinv(1 - u, nu) / nu : 0;
+        sum += g->wt[i];
+    }
+    for (int i = 0; i < GRID; i++)
+        g->wt[i] /= sum;
+    return g;
+}
+
+/* What the bisection below needs of the bound: is it above alpha at t? [a, b] brackets the
+ * crossing: the bound was computed above alpha at a and at most alpha at b. The bound falls
+ * as t grows (each term does: a larger ratio, a smaller tail), so a t at or below a is above
+ * alpha and one at or above b is not, without computing it again. */
+typedef struct {
+    double nu, m, alpha;
+    const median_grid *g;
+    double a, b;   /* the bracket */
+    double fa, fb; /* z(bound) - z(alpha) at a and b (NAN: bound 0 or 1), Illinois-halved */
+} crossing;
+
+/* sqrt(-2 log p): nearly the normal quantile of a small tail probability p, so nearly linear
+ * in t where the bound is a tail; NAN at p = 0 or 1, which say nothing of the slope. */
+static double
+tail_z(double p)
+{
+    return p > 0 && p < 1 ? sqrt(-2 * log(p)) : NAN;
+}
+
+static bool
+above(crossing *c, double t)
+{
+    if (t <= c->a)
+        return true;
+    if (t >= c->b)
+        return false;
+    double p = false_alarm(t, c->nu, c->m, c->g->q, c->g->wt);
+    double f = tail_z(p) - tail_z(c->alpha);
+    if (p > c->alpha) {
+        c->a = t;
+        c->fa = f;
+    } else {
+        c->b = t;
+        c->fb = f;
+    }
+    return p > c->alpha;
+}
+
+/* Narrows the bracket by the Illinois variant of regula falsi on tail_z (a halving step while
+ * an end has no value), so that the bisection's 36 steps, whose result this does not change,
+ * find almost every answer already known: about 12 bounds computed instead of 37. It stops
+ * at a relative width of 1e-11 (the bisection ends 1e-10 wide, so it seldom needs a bound
+ * inside) or where the bound is alpha to 1e-12, rounding's level, below which a secant
+ * points nowhere: then one bound just beside it closes the bracket. */
+static void
+narrow(crossing *c)
+{
+    int kept = 0; /* +1: a was replaced last, -1: b */
+    double t = 2; /* the ratio is 1.2-5 in practice: a first step nearer than sqrt(1000) */
+    for (int k = 0; k < 60 && c->b - c->a > 1e-11 * c->a; k++) {
+        if (k > 0) {
+            t = sqrt(c->a * c->b);
+            if (isfinite(c->fa) && isfinite(c->fb) && c->fa < 0 && c->fb > 0)
+                t = c->a - c->fa * (c->b - c->a) / (c->fb - c->fa);
+            if (!(t > c->a && t < c->b))
+                t = sqrt(c->a * c->b);
+        }
+        if (!(t > c->a && t < c->b))
+            break; /* nothing representable between them */
+        bool up = above(c, t);
+        double f = up ? c->fa : c->fb;
+        if (fabs(f) <= 1e-12 * tail_z(c->alpha)) {
+            /* At the crossing to rounding: the other side just beside it closes the bracket. */
+            above(c, up ? t * (1 + 2e-11) : t * (1 - 2e-11));
+            break;
+        }
+        /* Illinois: an end kept twice in a row has its value halved for the next secant. */
+        if (up && kept == 1)
+            c->fb /= 2;
+        if (!up && kept == -1)
+            c->fa /= 2;
+        kept = up ? 1 : -1;
+    }
+}
+
 static double
 detect_ratio(double nu, size_t m_search, size_t n_floor, double alpha)
 {
     double n = floor((double)n_floor / 1.5);
     if (n < 1)
         n = 1;
-    double r = floor(n / 2) + 1, a = r, b = n - r + 1;
-    double q[GRID], wt[GRID], sum = 0;
-    double lbeta = lgamma(a) + lgamma(b) - lgamma(a + b);
-    for (int i = 0; i < GRID; i++) {
-        double u = (i + 0.5) / GRID;
-        double lw = (a - 1) * log(u) + (b - 1) * log1p(-u) - lbeta;
-        wt[i] = lw > -40 ? exp(lw) : 0;
-        /* F(m) = u: the chi2_nu / nu quantile, from the upper tail 1 - u. */
-        q[i] = wt[i] > 0 ? gr_numeric_chisq_qinv(1 - u, nu) / nu : 0;
-        sum += wt[i];
-    }
-    for (int i = 0; i < GRID; i++)
-        wt[i] /= sum;
+    const median_grid *g = grid_of(nu, n);
     double lo = 1, hi = 1e3, m = (double)m_search;
-    if (false_alarm(lo, nu, m, q, wt) <= alpha)
+    double p1 = false_alarm(lo, nu, m, g->q, g->wt);
+    if (p1 <= alpha)
         return lo;
+    /* hi is never computed: no mid reaches it, so it needs no value at b. */
+    crossing c = {nu, m, alpha, g, lo, hi, tail_z(p1) - tail_z(alpha), NAN};
+    narrow(&c);
     for (int it = 0; it < 36; it++) { /* 1000^(2^-36): the ratio to 1e-10 */
         double mid = sqrt(lo * hi);
-        if (false_alarm(mid, nu, m, q, wt) > alpha)
+        if (above(&c, mid))
             lo = mid;
         else
             hi = mid;

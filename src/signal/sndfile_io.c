@@ -36,6 +36,9 @@ typedef struct {
     SNDFILE *sf;
     char *path;
     long long left; /* frames the header promises that are not read yet */
+    bool is_float;  /* 32-bit float samples: read as floats (below) */
+    float *fbuf;    /* their block, fcap frames */
+    size_t fcap;
 } sf_source;
 
 static const char *
@@ -172,29 +175,56 @@ sf_source_read(gr_source *base, double *buf, size_t max, size_t *got)
     if (s->left <= 0)
         return GR_OK;
     sf_count_t want = (sf_count_t)(max < (size_t)s->left ? max : (size_t)s->left);
-    sf_count_t n = sf_readf_double(s->sf, buf, want);
+    int ch = base->info.channels;
+    if (s->is_float && s->fcap < (size_t)want) {
+        float *p = gr_realloc(s->fbuf, (size_t)want * (size_t)ch * sizeof *p);
+        if (!p)
+            return gr_error(GR_ENOMEM, "out of memory reading recording: '%s'", s->path);
+        s->fbuf = p;
+        s->fcap = (size_t)want;
+    }
+    sf_count_t n =
+        s->is_float ? sf_readf_float(s->sf, s->fbuf, want) : sf_readf_double(s->sf, buf, want);
     char why[300];
     if (n <= 0)
         return gr_error(GR_EFORMAT,
                         "recording is truncated: its header promises %lld more "
                         "frames than it holds%s: '%s'",
                         s->left, sf_reason(s->sf, why, sizeof why), s->path);
-    int ch = base->info.channels;
     long long first = base->info.frames - s->left; /* frame of buf[0], from 0 */
     /* The check of every sample, in one pass without a division per sample (it was a fifth
      * of `analyze`'s time); only a block that fails it is walked again to name the sample. */
     double lim[GR_REC_MAX_CHANNELS]; /* a bound on |v| a little inside the exact test's */
+    bool wide = true;                /* every bound holds any finite float */
     for (int c = 0; c < ch && c < GR_REC_MAX_CHANNELS; c++) {
         double k = base->scale ? fabs(base->scale[c]) : 0;
         lim[c] = k == 0 ? DBL_MAX : GR_REC_SAMPLE_MAX_ABS / k * (1.0 - 1e-9);
+        wide &= lim[c] >= FLT_MAX;
     }
     bool ok = ch <= GR_REC_MAX_CHANNELS;
-    for (sf_count_t f = 0; f < n && ok; f++) {
-        const double *v = buf + f * ch;
+    if (ok && s->is_float && wide) {
+        /* The float-to-double conversion libsndfile would make (exact), and the check,
+         * which for these bounds is "finite", in one pass over the block. */
+        const float *restrict f = s->fbuf;
+        double *restrict d = buf;
+        size_t total = (size_t)n * (size_t)ch;
         bool fine = true;
-        for (int c = 0; c < ch; c++)
-            fine &= fabs(v[c]) <= lim[c]; /* false for a NaN or an infinity too */
+        for (size_t i = 0; i < total; i++) {
+            d[i] = (double)f[i];
+            fine &= fabsf(f[i]) <= FLT_MAX; /* false for a NaN or an infinity */
+        }
         ok = fine;
+    } else {
+        if (s->is_float)
+            for (size_t i = 0; i < (size_t)n * (size_t)ch; i++)
+                buf[i] = (double)s->fbuf[i];
+        for (sf_count_t f = 0; f < n && ok; f++) {
+            const double *v = buf + f * ch;
+            bool fine = true;
+            for (int c = 0; c < ch; c++)
+                fine &= fabs(v[c]) <= lim[c]; /* false for a NaN or an infinity too */
+            ok = fine;
+        }
     }
     for (sf_count_t i = 0; !ok && i < n * ch; i++) {
         long long frame = first + (long long)(i / ch);
@@ -225,6 +255,7 @@ sf_source_close(gr_source *base)
         return;
     if (s->sf)
         sf_close(s->sf);
+    free(s->fbuf);
     free(s->path);
     free(s);
 }
@@ -307,6 +338,12 @@ gr_sndfile_source_open(const char *path)
     else
         snprintf(gi->format, sizeof gi->format, "%s, %s",
                  major_name(info.format & SF_FORMAT_TYPEMASK), enc);
+    /* Floats are read as floats and widened here: libsndfile widens them in pieces of 8 KB,
+     * a read(2) each (29 000 calls for a 1 h, 4-channel file at 4096 Hz, a fifth of
+     * `analyze`'s time in the kernel), while a float read goes straight into our block,
+     * one call for it. The values are the same: a float widened to double is exact, and
+     * libsndfile scales floats by nothing when it reads them as doubles. */
+    s->is_float = sub == SF_FORMAT_FLOAT;
     s->left = gi->frames;
     s->base.read = sf_source_read;
     s->base.close = sf_source_close;

@@ -11,6 +11,15 @@
  * full it is transformed and the next block begins hop later, its last nfft - hop samples
  * moved to the front only when the next block would not fit. hop = nfft - round(overlap
  * nfft), at least 1.
+ *
+ * Each sample is touched as few times as the arithmetic allows (issue 19): the block mean
+ * is four running sums of the samples at positions 0, 1, 2, 3 (mod 4) of the block, and
+ * where nfft and hop are multiples of 4 and a sample lies in at most two blocks (overlap
+ * <= 50 %) those sums are kept as the samples pass anyway: a new sample is added to its
+ * block's sums as it is copied in, and a sample of the overlap to the next block's sums as
+ * the window is applied to the present block. Each sum takes the same samples in the same
+ * order as a loop over the finished block would, so the mean is the same to the bit; other
+ * shapes sum the finished block in that loop.
  */
 #include "gearrig/spectrum.h"
 
@@ -37,6 +46,8 @@ struct gr_spectrum {
     size_t start; /* where in buf the block being filled begins */
     size_t fill;  /* samples of it in buf */
     size_t navg;
+    bool fused;        /* the mean's sums kept as samples pass (the header) */
+    double part[4];    /* fused: the sums of the block being filled so far */
     double s1, s2;     /* sum w, sum w^2 */
     double *buf;       /* RING * nfft samples: the block being filled, at start */
     double *win;       /* the window */
@@ -89,6 +100,7 @@ gr_spectrum_create(const gr_spectrum_cfg *cfg)
     s->cfg = *cfg;
     size_t keep = (size_t)llround(cfg->overlap * (double)n);
     s->hop = n - keep > 0 ? n - keep : 1;
+    s->fused = n % 4 == 0 && s->hop % 4 == 0 && 2 * s->hop >= n;
     s->buf = gr_malloc(RING * n * sizeof *s->buf);
     s->win = gr_malloc(n * sizeof *s->win);
     s->acc = gr_calloc(nb, sizeof *s->acc);
@@ -116,45 +128,96 @@ gr_spectrum_create(const gr_spectrum_cfg *cfg)
     return s;
 }
 
+/* |X|^2 of each bin added to its sum, two bins at a time (re^2 + im^2, then the sum: the
+ * scalar order). */
 static void
-process_block(gr_spectrum *s)
+add_power(double *restrict acc, const fftw_complex *restrict o, size_t nb)
 {
-    size_t n = s->cfg.nfft, nb = n / 2 + 1;
-    const double *restrict x = s->buf + s->start, *restrict w = s->win;
-    double *restrict in = s->in;
-    /* Four partial sums: one running sum is a chain of dependent additions, and it was
-     * the slowest loop of `analyze` (nfft is a multiple of 4 in practice; the rest is
-     * summed after). */
-    double part[4] = {0, 0, 0, 0};
-    size_t n4 = n - n % 4;
-    for (size_t i = 0; i < n4; i += 4)
-        for (int j = 0; j < 4; j++)
-            part[j] += x[i + (size_t)j];
-    double mean = (part[0] + part[1]) + (part[2] + part[3]);
-    for (size_t i = n4; i < n; i++)
-        mean += x[i];
-    mean /= (double)n;
-    /* Two at a time in a vector of two (gcc's -O2 does not vectorise this loop itself):
-     * element by element, each value the scalar loop's to the bit. */
-    size_t n2 = n - n % 2;
-    for (size_t i = 0; i < n2; i += 2) {
+    size_t k = 0;
+    for (; k + 2 <= nb; k += 2) {
+        v2d a, b, sum;
+        memcpy(&a, o[k], sizeof a);
+        memcpy(&b, o[k + 1], sizeof b);
+        a *= a; /* re^2, im^2 of bin k */
+        b *= b;
+        v2d re = {a[0], b[0]}, im = {a[1], b[1]};
+        memcpy(&sum, acc + k, sizeof sum);
+        sum += re + im;
+        memcpy(acc + k, &sum, sizeof sum);
+    }
+    for (; k < nb; k++) {
+        v2d z;
+        memcpy(&z, o[k], sizeof z);
+        z *= z;
+        acc[k] += z[0] + z[1];
+    }
+}
+
+/* in = (x - mean) w, two at a time in a vector of two (gcc's -O2 does not vectorise this loop
+ * itself): element by element, each value the scalar loop's to the bit. With next, the
+ * samples at hop and after are also added to the next block's four sums (hop a multiple
+ * of 4, so a sample's place mod 4 is the same in both blocks). */
+static void
+window(double *restrict in, const double *restrict x, const double *restrict w, double mean,
+       size_t n, size_t hop, double *restrict next)
+{
+    size_t first = next ? hop : n - n % 2; /* where the pairs end and the fours begin */
+    for (size_t i = 0; i < first; i += 2) {
         v2d xv, wv;
         memcpy(&xv, x + i, sizeof xv); /* unaligned loads: start may be odd */
         memcpy(&wv, w + i, sizeof wv);
         xv = (xv - mean) * wv;
         memcpy(in + i, &xv, sizeof xv);
     }
-    for (size_t i = n2; i < n; i++)
-        in[i] = (x[i] - mean) * w[i];
-    fftw_execute(s->plan);
-    const fftw_complex *restrict o = s->out;
-    double *restrict acc = s->acc;
-    for (size_t k = 0; k < nb; k++) {
-        v2d z;
-        memcpy(&z, o[k], sizeof z);
-        z *= z; /* re^2, im^2 */
-        acc[k] += z[0] + z[1];
+    if (!next) {
+        for (size_t i = first; i < n; i++)
+            in[i] = (x[i] - mean) * w[i];
+        return;
     }
+    v2d p01 = {0, 0}, p23 = {0, 0};
+    for (size_t i = hop; i < n; i += 4) {
+        v2d a, b, wa, wb;
+        memcpy(&a, x + i, sizeof a);
+        memcpy(&b, x + i + 2, sizeof b);
+        memcpy(&wa, w + i, sizeof wa);
+        memcpy(&wb, w + i + 2, sizeof wb);
+        p01 += a;
+        p23 += b;
+        a = (a - mean) * wa;
+        b = (b - mean) * wb;
+        memcpy(in + i, &a, sizeof a);
+        memcpy(in + i + 2, &b, sizeof b);
+    }
+    next[0] = p01[0];
+    next[1] = p01[1];
+    next[2] = p23[0];
+    next[3] = p23[1];
+}
+
+static void
+process_block(gr_spectrum *s)
+{
+    size_t n = s->cfg.nfft, nb = n / 2 + 1;
+    const double *x = s->buf + s->start;
+    double mean;
+    if (s->fused) {
+        mean = (s->part[0] + s->part[1]) + (s->part[2] + s->part[3]);
+    } else {
+        /* Four partial sums: one running sum is a chain of dependent additions, and it
+         * was the slowest loop of `analyze` (the rest, n mod 4, is summed after). */
+        double part[4] = {0, 0, 0, 0};
+        size_t n4 = n - n % 4;
+        for (size_t i = 0; i < n4; i += 4)
+            for (int j = 0; j < 4; j++)
+                part[j] += x[i + (size_t)j];
+        mean = (part[0] + part[1]) + (part[2] + part[3]);
+        for (size_t i = n4; i < n; i++)
+            mean += x[i];
+    }
+    mean /= (double)n;
+    window(s->in, x, s->win, mean, n, s->hop, s->fused ? s->part : NULL);
+    fftw_execute(s->plan);
+    add_power(s->acc, s->out, nb);
     s->navg++;
     /* The block's last nfft - hop samples begin the next one: the buffer holds RING blocks,
      * so that they are moved to its front only when the next block would not fit. */
@@ -166,6 +229,48 @@ process_block(gr_spectrum *s)
     }
 }
 
+/* n samples from x (every stride-th) to dst, the place of the block being filled s->fill
+ * onwards; fused, each added to the block's sum of its place mod 4. */
+static void
+copy_in(gr_spectrum *s, double *restrict dst, const double *restrict x, size_t n, size_t stride)
+{
+    if (!s->fused) {
+        if (stride == 1) {
+            memcpy(dst, x, n * sizeof *x);
+        } else {
+            for (size_t i = 0; i < n; i++)
+                dst[i] = x[i * stride];
+        }
+        return;
+    }
+    size_t i = 0;
+    for (; i < n && (s->fill + i) % 4 != 0; i++) {
+        dst[i] = x[i * stride];
+        s->part[(s->fill + i) % 4] += dst[i];
+    }
+    double p0 = s->part[0], p1 = s->part[1], p2 = s->part[2], p3 = s->part[3];
+    for (; i + 4 <= n; i += 4) {
+        double v0 = x[i * stride], v1 = x[(i + 1) * stride], v2 = x[(i + 2) * stride],
+               v3 = x[(i + 3) * stride];
+        dst[i] = v0;
+        dst[i + 1] = v1;
+        dst[i + 2] = v2;
+        dst[i + 3] = v3;
+        p0 += v0;
+        p1 += v1;
+        p2 += v2;
+        p3 += v3;
+    }
+    s->part[0] = p0;
+    s->part[1] = p1;
+    s->part[2] = p2;
+    s->part[3] = p3;
+    for (; i < n; i++) {
+        dst[i] = x[i * stride];
+        s->part[(s->fill + i) % 4] += dst[i];
+    }
+}
+
 int
 gr_spectrum_push(gr_spectrum *s, const double *x, size_t n, size_t stride)
 {
@@ -174,13 +279,7 @@ gr_spectrum_push(gr_spectrum *s, const double *x, size_t n, size_t stride)
         return gr_error(GR_EINVAL, "spectrum: stride must be at least 1: '%zu'", stride);
     while (n > 0) {
         size_t take = nfft - s->fill < n ? nfft - s->fill : n;
-        double *dst = s->buf + s->start + s->fill;
-        if (stride == 1) {
-            memcpy(dst, x, take * sizeof *x);
-        } else {
-            for (size_t i = 0; i < take; i++)
-                dst[i] = x[i * stride];
-        }
+        copy_in(s, s->buf + s->start + s->fill, x, take, stride);
         x += take * stride;
         n -= take;
         s->fill += take;
@@ -235,5 +334,6 @@ gr_spectrum_reset(gr_spectrum *s)
     s->start = 0;
     s->fill = 0;
     s->navg = 0;
+    memset(s->part, 0, sizeof s->part);
     memset(s->acc, 0, (s->cfg.nfft / 2 + 1) * sizeof *s->acc);
 }
