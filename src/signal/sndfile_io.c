@@ -28,6 +28,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -167,6 +168,35 @@ count_frames(sf_source *s, const SF_INFO *info)
     return total;
 }
 
+typedef float v4f __attribute__((vector_size(4 * sizeof(float)))); /* gcc and clang */
+typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
+typedef int32_t v4i __attribute__((vector_size(4 * sizeof(int32_t))));
+
+/* d = f widened (exact), four at a time; true when every f is finite (a float is a NaN or an
+ * infinity exactly when its exponent bits are all set, an integer test that vectorises). */
+static bool
+widen_finite(const float *restrict f, double *restrict d, size_t n)
+{
+    const v4i exponent = {0x7f800000, 0x7f800000, 0x7f800000, 0x7f800000};
+    v4i bad = {0, 0, 0, 0};
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        v4f x;
+        v4i bits;
+        memcpy(&x, f + i, sizeof x);
+        memcpy(&bits, f + i, sizeof bits);
+        bad |= (bits & exponent) == exponent;
+        v4d y = __builtin_convertvector(x, v4d);
+        memcpy(d + i, &y, sizeof y);
+    }
+    bool ok = !(bad[0] | bad[1] | bad[2] | bad[3]);
+    for (; i < n; i++) {
+        d[i] = (double)f[i];
+        ok &= fabsf(f[i]) <= FLT_MAX;
+    }
+    return ok;
+}
+
 static int
 sf_source_read(gr_source *base, double *buf, size_t max, size_t *got)
 {
@@ -205,15 +235,7 @@ sf_source_read(gr_source *base, double *buf, size_t max, size_t *got)
     if (ok && s->is_float && wide) {
         /* The float-to-double conversion libsndfile would make (exact), and the check,
          * which for these bounds is "finite", in one pass over the block. */
-        const float *restrict f = s->fbuf;
-        double *restrict d = buf;
-        size_t total = (size_t)n * (size_t)ch;
-        bool fine = true;
-        for (size_t i = 0; i < total; i++) {
-            d[i] = (double)f[i];
-            fine &= fabsf(f[i]) <= FLT_MAX; /* false for a NaN or an infinity */
-        }
-        ok = fine;
+        ok = widen_finite(s->fbuf, buf, (size_t)n * (size_t)ch);
     } else {
         if (s->is_float)
             for (size_t i = 0; i < (size_t)n * (size_t)ch; i++)
