@@ -874,8 +874,8 @@ test_the_ridge_speed_profile_is_written_in_json(void **state)
         prev = t;
         worst = fmax(worst, fabs(v / (600 + 300 * t / 20) - 1));
     }
-    print_message("ridge profile in JSON: %zu points, %.3f-%.3f s, within %.2e of 600 + 15 t\n",
-                  n, elem(ts, 0), prev, worst);
+    print_message("ridge profile in JSON: %zu points, %.3f-%.3f s, within %.2e of 600 + 15 t\n", n,
+                  elem(ts, 0), prev, worst);
     assert_true(worst < 0.02);
     assert_true(elem(ts, 0) < 1 && prev > 19);
     gr_json_destroy(a);

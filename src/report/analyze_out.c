@@ -197,9 +197,10 @@ profile_json(gr_json *sj, const gr_analysis_result *a)
     gr_json *o = gr_json_add_object(sj, "profile");
     gr_json_add_string(o, "source", speed_source(a->profile_source));
     gr_json_add_string(o, "shaft", "pinion");
-    gr_json_add_string(o, "at", a->profile_source == GR_ORDERS_FROM_TACHO
-                                    ? "each whole revolution's middle time (its mean speed)"
-                                    : "each kept frame's middle time");
+    gr_json_add_string(o, "at",
+                       a->profile_source == GR_ORDERS_FROM_TACHO
+                           ? "each whole revolution's middle time (its mean speed)"
+                           : "each kept frame's middle time");
     gr_json_add_int(o, "points", (long)a->profile_n);
     gr_json_add_numbers(o, "t_s", a->profile_t_s, a->profile_n);
     gr_json_add_numbers(o, "rpm", a->profile_rpm, a->profile_n);
@@ -408,8 +409,9 @@ gr_analyze_out_text(const gr_analyze_out *r, FILE *f)
             lo = fmin(lo, r->a->profile_rpm[i]);
             hi = fmax(hi, r->a->profile_rpm[i]);
         }
-        fprintf(f, "speed profile (%s): %zu points, %.2f-%.2f rpm over %.4g-%.4g s (in --json: "
-                   "speed.profile)\n\n",
+        fprintf(f,
+                "speed profile (%s): %zu points, %.2f-%.2f rpm over %.4g-%.4g s (in --json: "
+                "speed.profile)\n\n",
                 speed_source(r->a->profile_source), r->a->profile_n, lo, hi, r->a->profile_t_s[0],
                 r->a->profile_t_s[r->a->profile_n - 1]);
     }
