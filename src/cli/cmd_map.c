@@ -39,9 +39,10 @@ static const cli_option map_opts[] = {
     RANGE("x-to", x_to, "--x-to B", "x range end (>= A)"),
     {.name = "x-steps", .kind = CLI_INT, .offset = O(x_steps), .min = 1, .max = 1e6,
      .label = "--x-steps N", .help = "x values"},
-    {.name = "y", .kind = CLI_CHOICE, .offset = O(y), .choices = "static-error|backlash|damping|force-amp|stiff-amp",
-     .label = "--y P", .help = "static-error (e, um), backlash (b / b_c), damping (zeta);\n"
-                               "an SDOF config: damping, force-amp (F_a), stiff-amp (k_a)"},
+    {.name = "y", .kind = CLI_CHOICE, .offset = O(y),
+     .choices = "static-error|backlash|damping|force-amp|stiff-amp", .label = "--y P",
+     .help = "static-error (e, um), backlash (b / b_c), damping (zeta);\n"
+             "an SDOF config: damping, force-amp (F_a), stiff-amp (k_a)"},
     RANGE("y-from", y_from, "--y-from A", "y range start"),
     RANGE("y-to", y_to, "--y-to B", "y range end (>= A)"),
     {.name = "y-steps", .kind = CLI_INT, .offset = O(y_steps), .min = 1, .max = 1e6,
