@@ -593,6 +593,12 @@ test_design_command_lists_the_admissible_pairs_and_the_limits(void **state)
     r = tu_run("design", "--schema", path, NULL);
     assert_int_equal(r.status, 2);
     tu_run_free(&r);
+    /* A config whose tooth pair the spec does not admit is placed nowhere, with the reason. */
+    pair_spec(path, "pinion_teeth = 29\nwheel_teeth = 35\n", "", "");
+    r = tu_run("design", path, "--against", "configs/gmbp.ini", NULL);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.out, "its tooth pair 30/36 is not one the spec admits");
+    tu_run_free(&r);
     tu_rmdir(dir);
 }
 
