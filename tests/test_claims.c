@@ -169,6 +169,39 @@ evaluate_sweeps(const char *dir, const char *claims, const char *entries, gr_cla
     return n;
 }
 
+/* Unresolved points (issue 15: clearly contracting, no period found) are neither chaotic nor
+ * quasi-periodic: they add nothing to a chaotic width, so the verdict stays the widths' (0
+ * against 0.2 holds), and the result says how many there were in each design; a summary
+ * without the counts (before issue 15) gives the widths alone. */
+static void
+test_unresolved_points_are_counted_beside_the_verdict_not_as_chaos(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    gr_claims *c = calloc(1, sizeof *c);
+    const char *e = "{\"label\": \"speed\", \"assumptions\": {}, \"designs\": ["
+                    "{\"design\": \"GMBP\", \"chaotic_width\": 0, \"unresolved_points\": 3}, "
+                    "{\"design\": \"OSG\", \"chaotic_width\": 0.2, \"unresolved_points\": 1}]}";
+    gr_claim_result r[4];
+    size_t n = evaluate_sweeps(dir, SWEEP_CLAIM("expect_simulation = holds\n"), e, c, r, 4);
+    assert_int_equal(n, 1);
+    assert_int_equal(r[0].verdict, GR_VERDICT_HOLDS);
+    assert_int_equal(r[0].nvalues, 4);
+    assert_string_equal(r[0].value_names[2], "gmbp_unresolved_points");
+    assert_true(r[0].values[2] == 3.0);
+    assert_string_equal(r[0].value_names[3], "osg_unresolved_points");
+    assert_true(r[0].values[3] == 1.0);
+    gr_claims_results_free(r, n);
+    char old[512];
+    sweep_entry(old, sizeof old, "speed", "", 0, 0.2);
+    n = evaluate_sweeps(dir, SWEEP_CLAIM("expect_simulation = holds\n"), old, c, r, 4);
+    assert_int_equal(n, 1);
+    assert_int_equal(r[0].nvalues, 2);
+    gr_claims_results_free(r, n);
+    free(c);
+    tu_rmdir(dir);
+}
+
 /* Chaotic width 0 against 0 cannot say which interval is smaller: undecided. 0 against a
  * positive width holds, a positive against 0 fails, by the definition "GMBP's width below
  * the OSG's". */
@@ -421,6 +454,7 @@ main(void)
         cmocka_unit_test(test_the_shipped_claims_file_loads),
         cmocka_unit_test(test_verdicts_read_the_m_s2_keys_and_the_old_ones_only_without_them),
         cmocka_unit_test(test_two_zero_chaotic_widths_are_undecided),
+        cmocka_unit_test(test_unresolved_points_are_counted_beside_the_verdict_not_as_chaos),
         cmocka_unit_test(test_a_varied_claim_gives_a_verdict_per_value_and_an_overall_one),
         cmocka_unit_test(test_a_bad_vary_is_refused_naming_its_line),
         cmocka_unit_test(test_a_varied_channel_claim_reads_the_assumed_setups),

@@ -20,7 +20,7 @@
 #include <math.h>
 
 static void
-run(double from, double to, long steps, gr_sweep *s)
+run_with(double from, double to, long steps, bool lyapunov, bool floquet, gr_sweep *s)
 {
     gr_gearsys_model m;
     assert_int_equal(gr_gearsys_model_load("configs/osg.ini", GR_GEARSYS_SPEED, NAN, true, &m),
@@ -34,11 +34,18 @@ run(double from, double to, long steps, gr_sweep *s)
                       .chains = 1,
                       .continue_from = GR_CONTINUE_TRANSIENT,
                       .poincare = {.transient_periods = 300, .sample_periods = 100},
+                      .lyapunov = lyapunov,
                       .threads = 2,
                       .y0 = y0,
-                      .floquet = true};
+                      .floquet = floquet};
     assert_int_equal(gr_sweep_run(&m.sys, &m.g, &c, s), GR_OK);
     gr_gearsys_model_free(&m);
+}
+
+static void
+run(double from, double to, long steps, gr_sweep *s)
+{
+    run_with(from, to, steps, false, true, s);
 }
 
 static void
@@ -86,11 +93,47 @@ test_osg_period_one_orbits_above_omega_2_4_whatever_the_sweep_range(void **state
     gr_sweep_free(&b);
 }
 
+/* The OSG at Omega 3 (e = 0, 300 + 100 periods): its exponent is clearly negative
+ * (lambda_max about -0.05 per period, se 0.005: docs/sweeps.md), so its motion is a sink,
+ * no torus, and its samples read quasi-periodic under the old rule (the fixed same-point
+ * tolerance, 1e-5 of each state's size, lay below the integrator's scatter on the five
+ * small velocity components). The period is known independently: Newton on P finds a
+ * period-1 orbit with every multiplier inside the unit circle (the check's run below). The
+ * class from the samples and the exponent alone, with the tolerance widened to the measured
+ * scatter, must be that period-1 or unresolved, never quasi-periodic. */
+static void
+test_osg_at_omega_3_contracting_is_period_one_or_unresolved_never_quasi_periodic(void **state)
+{
+    (void)state;
+    gr_sweep plain, checked;
+    run_with(3.0, 3.0, 1, true, false, &plain);
+    run_with(3.0, 3.0, 1, false, true, &checked);
+    const gr_sweep_point *pt = &plain.pts[0], *ck = &checked.pts[0];
+    assert_int_equal(pt->status, GR_OK);
+    assert_true(pt->has_lyap);
+    if (!(pt->lyap.per_period < -fmax(0.01, 3.0 * pt->lyap.se_per_period)))
+        fail_msg("no longer clearly contracting (%g +- %g): choose another point",
+                 pt->lyap.per_period, pt->lyap.se_per_period);
+    /* the independent answer: Newton's stable period-1 orbit */
+    assert_true(ck->has_floquet && ck->floquet.converged && ck->floquet.period == 1);
+    assert_true(ck->floquet.max_modulus + 3.0 * ck->floquet.modulus_err < 1.0);
+    print_message("OSG Omega 3: lambda %.4g +- %.2g per period, class %s, period %d\n",
+                  pt->lyap.per_period, pt->lyap.se_per_period,
+                  gr_poincare_motion_name(pt->cls.motion), pt->cls.period);
+    assert_int_not_equal(pt->cls.motion, GR_MOTION_QUASIPERIODIC);
+    assert_true(pt->cls.motion == GR_MOTION_UNRESOLVED
+                || (pt->cls.motion == GR_MOTION_PERIODIC && pt->cls.period == 1));
+    gr_sweep_free(&plain);
+    gr_sweep_free(&checked);
+}
+
 int
 main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_osg_period_one_orbits_above_omega_2_4_whatever_the_sweep_range),
+        cmocka_unit_test(
+            test_osg_at_omega_3_contracting_is_period_one_or_unresolved_never_quasi_periodic),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -160,12 +160,15 @@ test_a_refused_y_is_a_row_of_failed_points(void **state)
     assert_int_equal(gr_sweep_map_run(&sys, &m, &c, &a), GR_EINVAL);
 }
 
-/* A point read quasi-periodic whose exponent is clearly negative (below -max(0.01, 3 se))
- * is not a torus: map warns of it as sweep does, and only of it. The OSG at Omega 3, e = 0
- * with the default 300 + 100 periods is one (seen while building the map); the test
- * checks that from the CSV's own numbers before it checks the warning. */
+/* A grid point whose exponent is clearly negative (below -max(0.01, 3 se)) is a sink, not a
+ * torus: periodic or unresolved, never quasi-periodic (issue 15). The OSG at Omega 3, e = 0
+ * with the default 300 + 100 periods read quasi-periodic before (lambda -0.052 +- 0.005);
+ * its orbit is period-1 (Newton finds it stable, tests/test_gear_floquet.c), and the
+ * measured scatter resolves it so. A GMBP point after a 20-period transient (lambda -0.17,
+ * still closing in: its return distances hundreds of tolerances) stays unresolved, and the
+ * note on stderr counts it, naming the config. Checked from the CSV's own numbers. */
 static void
-test_gearrig_map_warns_of_quasi_periodic_points_that_contract(void **state)
+test_gearrig_map_classes_contracting_points_periodic_or_unresolved(void **state)
 {
     (void)state;
     tu_result r = tu_run("map", "configs/osg.ini", "--x-from", "3", "--x-to", "3", "--x-steps", "1",
@@ -179,13 +182,27 @@ test_gearrig_map_warns_of_quasi_periodic_points_that_contract(void **state)
     int period;
     if (sscanf(row + 1, "%lf,%lf,up,%31[^,],%d,%lf,%lf", &y, &x, cls, &period, &lambda, &se) != 6)
         fail_msg("row: %s", row + 1);
-    if (strcmp(cls, "quasi-periodic") != 0 || !(lambda < -fmax(0.01, 3 * se)))
-        fail_msg("the case no longer reads quasi-periodic and contracting (%s, %g +- %g): "
-                 "choose another",
-                 cls, lambda, se);
-    tu_assert_contains(r.err, "warning: 1 of 1 grid points read quasi-periodic with lambda_max "
-                              "clearly negative, the first OSG at Omega = 3");
-    tu_assert_contains(r.err, "'configs/osg.ini'");
+    if (!(lambda < -fmax(0.01, 3 * se)))
+        fail_msg("the case no longer contracts (%g +- %g): choose another", lambda, se);
+    if (strcmp(cls, "periodic") != 0 || period != 1)
+        fail_msg("OSG at Omega 3: %s, period %d, not period-1", cls, period);
+    assert_null(strstr(r.err, "unresolved"));
+    tu_run_free(&r);
+    r = tu_run("map", "configs/gmbp.ini", "--x-from", "1", "--x-to", "1", "--x-steps", "1", "--y",
+               "static-error", "--y-from", "0", "--y-to", "0", "--y-steps", "1",
+               "--transient-periods", "20", "--sample-periods", "32", "--lyapunov", NULL);
+    assert_int_equal(r.status, 0);
+    row = strchr(r.out, '\n');
+    assert_non_null(row);
+    if (sscanf(row + 1, "%lf,%lf,up,%31[^,],%d,%lf,%lf", &y, &x, cls, &period, &lambda, &se) != 6)
+        fail_msg("row: %s", row + 1);
+    if (!(lambda < -fmax(0.01, 3 * se)))
+        fail_msg("the case no longer contracts (%g +- %g): choose another", lambda, se);
+    assert_string_equal(cls, "unresolved");
+    tu_assert_contains(r.err, "warning: 1 of 1 grid points unresolved (lambda_max clearly "
+                              "negative, no period up to 64 within the measured same-point "
+                              "tolerance), the first GMBP at Omega = 1");
+    tu_assert_contains(r.err, "'configs/gmbp.ini'");
     tu_run_free(&r);
 }
 
@@ -523,7 +540,7 @@ main(void)
         cmocka_unit_test(test_a_logistic_map_grid_has_mays_periods_and_does_not_depend_on_threads),
         cmocka_unit_test(test_a_refused_y_is_a_row_of_failed_points),
         cmocka_unit_test(test_gearrig_map_writes_the_grid_and_refuses_bad_ranges),
-        cmocka_unit_test(test_gearrig_map_warns_of_quasi_periodic_points_that_contract),
+        cmocka_unit_test(test_gearrig_map_classes_contracting_points_periodic_or_unresolved),
         cmocka_unit_test(
             test_a_map_resumes_from_the_first_records_of_its_journal_to_the_same_bytes),
         cmocka_unit_test(test_gearrig_map_killed_resumes_from_its_journal_to_the_same_csv),

@@ -295,6 +295,25 @@ test_weak_chaos_and_a_period_beyond_sixteen_by_the_neighbour_rule(void **state)
     sample(&sys, &long_period, y0, &cfg, &p, &c);
     if (c.motion != GR_MOTION_QUASIPERIODIC || fabs(c.nu_per_period) > 0.05)
         fail_msg("r = 3.5695: %s, nu = %g", gr_poincare_motion_name(c.motion), c.nu_per_period);
+    /* With its exponent the same samples are a sink (issue 15): the map's exponent along
+     * the orbit, computed from the map, is -0.018 per iteration, below -0.01, so not a
+     * torus; the rule then looks for periods up to half the 100 samples and finds the 32
+     * that Strogatz's r_5 < r < r_6 gives. Before, it called them quasi-periodic. */
+    x = 0.3;
+    sum = 0.0;
+    for (int k = 0; k < 100000; k++)
+        x = 3.5695 * x * (1.0 - x);
+    for (int k = 0; k < 320000; k++) {
+        sum += log(fabs(3.5695 * (1.0 - 2.0 * x)));
+        x = 3.5695 * x * (1.0 - x);
+    }
+    double lam32 = sum / 320000.0;
+    assert_true(lam32 < -0.015 && lam32 > -0.021);
+    assert_int_equal(gr_poincare_classify(&p, &sys, &cfg, lam32, 0.0, &c), GR_OK);
+    if (c.motion != GR_MOTION_PERIODIC || c.period != 32)
+        fail_msg("r = 3.5695 with lambda %g: %s, period %d", lam32,
+                 gr_poincare_motion_name(c.motion), c.period);
+    assert_true(c.residual <= 1.0);
     gr_poincare_free(&p);
 }
 
@@ -318,7 +337,11 @@ test_two_incommensurate_frequencies_are_quasi_periodic(void **state)
      * closest returns within 16 periods are at k = 12 (12 sqrt 2 = 16.97, 0.03 turn), which
      * on an ellipse of semi-axis ~0.7 is ~0.13, 10^4 times the same-point tolerance. Rotation
      * on the ellipse keeps neighbours neighbours: nu stays near 0, below 0.1. With an
-     * exponent (-zeta = -0.1 per unit time, -0.63 per period) the answer is the same. */
+     * exponent near 0 (the torus of a T-periodic system, as gr_system requires) the answer
+     * is the same. This system's forcing is not 2 pi-periodic, so its exponent is -zeta =
+     * -0.1 per unit time (-0.63 per period) on a circle: a T-periodic system cannot have
+     * that (a negative exponent is a sink, a periodic orbit; its torus has exponent 0), and
+     * the rule calls such samples unresolved, never quasi-periodic (issue 15). */
     gr_system sys = {
         .n = 2, .rhs = twofreq_rhs, .period = 2.0 * GR_PI, .ode = tsys_tight(GR_ODE_ADAMS)};
     const double y0[2] = {0.0, 0.0};
@@ -329,10 +352,60 @@ test_two_incommensurate_frequencies_are_quasi_periodic(void **state)
     assert_int_equal(c.motion, GR_MOTION_QUASIPERIODIC);
     assert_true(c.settled);
     assert_true(fabs(c.nu_per_period) < 0.1);
-    assert_int_equal(gr_poincare_classify(&p, &sys, &cfg, -0.1 * 2 * GR_PI, 0.01, &c), GR_OK);
+    assert_int_equal(gr_poincare_classify(&p, &sys, &cfg, 0.003, 0.002, &c), GR_OK);
     assert_int_equal(c.motion, GR_MOTION_QUASIPERIODIC);
     assert_true(c.lambda_used);
+    assert_int_equal(gr_poincare_classify(&p, &sys, &cfg, -0.1 * 2 * GR_PI, 0.01, &c), GR_OK);
+    assert_int_equal(c.motion, GR_MOTION_UNRESOLVED);
+    assert_true(c.lambda_used);
+    /* the bar is max(0.01, 3 se): -0.05 with se 0.02 (bar 0.06) and -0.009 with se 0 (bar
+     * 0.01) are within it and stay quasi-periodic; -0.05 with se 0.001 is beyond it */
+    assert_int_equal(gr_poincare_classify(&p, &sys, &cfg, -0.05, 0.02, &c), GR_OK);
+    assert_int_equal(c.motion, GR_MOTION_QUASIPERIODIC);
+    assert_int_equal(gr_poincare_classify(&p, &sys, &cfg, -0.009, 0.0, &c), GR_OK);
+    assert_int_equal(c.motion, GR_MOTION_QUASIPERIODIC);
+    assert_int_equal(gr_poincare_classify(&p, &sys, &cfg, -0.05, 0.001, &c), GR_OK);
+    assert_int_equal(c.motion, GR_MOTION_UNRESOLVED);
     gr_poincare_free(&p);
+}
+
+/* ---- the integrator's scatter, measured against the closed form ---- */
+
+static void
+test_measured_scatter_is_the_integrators_own_error_on_the_orbit(void **state)
+{
+    (void)state;
+    /* The forced linear oscillator of the first test, started on its closed-form orbit
+     * (x, x') = F ((w^2 - W^2), W 2 zeta w W) / D at t = 0 and integrated at a loose rtol
+     * 1e-6, so that its error stands far above rounding. The true orbit is a fixed point of
+     * the section, so the coarse flow's error at each sample is its distance from that
+     * point, known without this code. gr_poincare_scatter measures it as the difference
+     * from a flow at a tenth of the tolerances, whose own error is about a tenth: the
+     * measured scatter must then lie within [1 - 1/2, 1 + 1/2] of the true error (a margin
+     * of five for that tenth, as Adams' error is not exactly proportional to rtol). */
+    tsys_linosc o = {.zeta = 0.1, .w = 1.0, .big_w = 1.3, .force = 1.0};
+    gr_system sys = linosc_system(&o);
+    sys.ode = (gr_ode_cfg){.method = GR_ODE_ADAMS, .rtol = 1e-6, .atol = 1e-8};
+    double d = pow(o.w * o.w - o.big_w * o.big_w, 2) + pow(2 * o.zeta * o.w * o.big_w, 2);
+    const double star[2] = {o.force * (o.w * o.w - o.big_w * o.big_w) / d,
+                            o.force * o.big_w * 2 * o.zeta * o.w * o.big_w / d};
+    enum { K = 40 };
+    double sigma[2], later[2 * K];
+    assert_int_equal(gr_poincare_scatter(&sys, &o, 0.0, star, sys.period, K, sigma, later), GR_OK);
+    double err[2] = {0.0, 0.0};
+    for (size_t k = 0; k < K; k++)
+        for (size_t i = 0; i < 2; i++)
+            err[i] = fmax(err[i], fabs(later[2 * k + i] - star[i]));
+    for (size_t i = 0; i < 2; i++) {
+        print_message("state %zu: error %.3g, measured scatter %.3g\n", i, err[i], sigma[i]);
+        assert_true(err[i] > 1e-9); /* far above rounding: the check means something */
+        assert_true(sigma[i] >= 0.5 * err[i] && sigma[i] <= 1.5 * err[i]);
+    }
+    /* at the tightest tolerance the integrator takes there is nothing finer to measure by */
+    sys.ode.rtol = 1e-14;
+    assert_int_equal(gr_poincare_scatter(&sys, &o, 0.0, star, sys.period, 2, sigma, NULL),
+                     GR_EINVAL);
+    gr_error_clear();
 }
 
 /* ---- Ueda's chaotic oscillator ---- */
@@ -642,6 +715,7 @@ main(void)
         cmocka_unit_test(test_weak_chaos_and_a_period_beyond_sixteen_by_the_neighbour_rule),
         cmocka_unit_test(test_two_incommensurate_frequencies_are_quasi_periodic),
         cmocka_unit_test(test_ueda_oscillator_is_chaotic_with_or_without_an_exponent),
+        cmocka_unit_test(test_measured_scatter_is_the_integrators_own_error_on_the_orbit),
         cmocka_unit_test(test_bad_sampling_settings_are_refused),
     };
     return cmocka_run_group_tests_name("poincare", tests, NULL, NULL);

@@ -285,8 +285,8 @@ check_map(const char *dir, const gr_json *doc, const char *html)
         assert_non_null(name);
         static const char *const cats[] = {"period-1",       "period-2", "period-3 or more",
                                            "quasi-periodic", "chaotic",  "unsettled",
-                                           "failed"};
-        long count[7] = {0}, rows = 0;
+                                           "unresolved",     "failed"};
+        long count[8] = {0}, rows = 0;
         for (const char *line = strchr(csv, '\n') + 1; *line; line = strchr(line, '\n') + 1) {
             char design[16], cls[32];
             double y, x;
@@ -302,12 +302,13 @@ check_map(const char *dir, const gr_json *doc, const char *html)
                     : strcmp(cls, "quasi-periodic") == 0 ? 3
                     : strcmp(cls, "chaotic") == 0        ? 4
                     : strcmp(cls, "unsettled") == 0      ? 5
-                                                         : 6;
+                    : strcmp(cls, "unresolved") == 0     ? 6
+                                                         : 7;
             count[c]++;
         }
         assert_int_equal(rows, 6 * 5);
         const gr_json *pts = gr_json_get(gr_json_at(ds, d), "points");
-        for (size_t c = 0; c < 7; c++) {
+        for (size_t c = 0; c < 8; c++) {
             double v = -1;
             assert_true(gr_json_number(gr_json_get(pts, cats[c]), &v));
             assert_true(v == (double)count[c]);

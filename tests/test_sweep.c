@@ -819,6 +819,90 @@ test_duffing_sweeps_up_and_down_show_hysteresis_on_the_harmonic_balance_branches
     gr_sweep_free(&s);
 }
 
+/* ---- a two-frequency torus: the weakly forced van der Pol oscillator ---- */
+
+typedef struct {
+    double mu, force, big_w;
+} vdpol;
+
+static int
+vdpol_rhs(double t, const double *y, double *f, void *user)
+{
+    const vdpol *v = user;
+    f[0] = y[1];
+    f[1] = v->mu * (1.0 - y[0] * y[0]) * y[1] - y[0] + v->force * cos(v->big_w * t);
+    return 0;
+}
+
+static double
+vdpol_period(const void *user)
+{
+    return 2.0 * GR_PI / ((const vdpol *)user)->big_w;
+}
+
+static int
+vdpol_set(void *user, double value)
+{
+    if (!(value > 0.0))
+        return gr_error(GR_EINVAL, "forcing frequency must be positive: '%g'", value);
+    ((vdpol *)user)->big_w = value;
+    return GR_OK;
+}
+
+static void
+test_a_forced_van_der_pol_torus_stays_quasi_periodic_with_its_exponent(void **state)
+{
+    (void)state;
+    /* x'' - mu (1 - x^2) x' + x = F cos(W t), mu 0.2, F 0.02, W = (1 + sqrt 5) / 2. The free
+     * limit cycle (amplitude 2, frequency 1 - mu^2 / 16 = 0.9975) attracts at about mu per
+     * unit time; the forced response F / (W^2 - 1) = 0.012 is too weak to lock it: the
+     * 1:1 tongue is ~F / 2 = 0.01 wide about W = 1, and the tongues near the golden ratio
+     * (p:q of high order) narrow as F^q. So the motion is a two-frequency torus: its
+     * section a closed curve of radius ~2, its largest exponent 0 (the free phase is
+     * neutral). The rotation number per period, 0.9975 / 1.618 = 0.6165, returns nowhere
+     * within 64 periods closer than 1 % of a turn (p = 60: 0.6165 * 60 = 36.989; p = 13:
+     * 8.014), 0.13 on a curve of radius 2, 10^4 times the same-point tolerance (1e-5 of 2).
+     * The exponent's estimate over 400 periods must lie within max(0.01, 3 se) of 0,
+     * and the class stay quasi-periodic (the sink rule must not touch it). */
+    vdpol v = {.mu = 0.2, .force = 0.02, .big_w = 1.0};
+    gr_system sys = {.n = 2,
+                     .rhs = vdpol_rhs,
+                     .period_of = vdpol_period,
+                     .set_param = vdpol_set,
+                     .user_size = sizeof v,
+                     .param_name = "W",
+                     .ode = {.method = GR_ODE_ADAMS, .rtol = 1e-9, .atol = 1e-10}};
+    const double y0[2] = {2.0, 0.0};
+    const double golden = 0.5 * (1.0 + sqrt(5.0));
+    gr_sweep_cfg cfg = {.from = golden,
+                        .to = golden,
+                        .steps = 1,
+                        .direction = GR_SWEEP_UP,
+                        .poincare = {.transient_periods = 100, .sample_periods = 128},
+                        .lyapunov = true,
+                        .lyap = {.periods = 400},
+                        .threads = 1,
+                        .y0 = y0};
+    gr_sweep s;
+    assert_int_equal(gr_sweep_run(&sys, &v, &cfg, &s), GR_OK);
+    assert_int_equal(s.failed, 0);
+    const gr_sweep_point *pt = &s.pts[0];
+    assert_true(pt->has_lyap);
+    double bar = fmax(0.01, 3.0 * pt->lyap.se_per_period);
+    print_message("van der Pol torus: lambda %.4g +- %.2g per period, %s\n", pt->lyap.per_period,
+                  pt->lyap.se_per_period, gr_poincare_motion_name(pt->cls.motion));
+    assert_true(fabs(pt->lyap.per_period) <= bar);
+    assert_int_equal(pt->cls.motion, GR_MOTION_QUASIPERIODIC);
+    /* the section is the limit cycle's closed curve: its x spans about +-2 */
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < pt->samples.count; k++) {
+        lo = fmin(lo, pt->samples.pts[2 * k]);
+        hi = fmax(hi, pt->samples.pts[2 * k]);
+    }
+    assert_true(lo < -1.8 && hi > 1.8);
+    gr_sweep_free(&s);
+}
+
 static void
 test_bad_sweeps_are_refused_and_bad_points_recorded(void **state)
 {
@@ -992,6 +1076,7 @@ main(int argc, char **argv)
         cmocka_unit_test(test_mpi_ranks_compute_what_one_process_computes),
         cmocka_unit_test(
             test_duffing_sweeps_up_and_down_show_hysteresis_on_the_harmonic_balance_branches),
+        cmocka_unit_test(test_a_forced_van_der_pol_torus_stays_quasi_periodic_with_its_exponent),
         cmocka_unit_test(test_bad_sweeps_are_refused_and_bad_points_recorded),
         cmocka_unit_test(test_floquet_check_classifies_a_slow_period_doubling_whatever_the_range),
     };

@@ -402,11 +402,12 @@ test_the_default_is_two_chains_and_one_for_one_step(void **state)
 }
 
 /* With a 20-period transient the GMBP at Omega 1 is still contracting: lambda_max about
- * -0.17 per period, far beyond its standard error, while its section does not repeat. A
- * torus has lambda_max = 0, so the documented rule's "quasi-periodic" is kept with a
- * warning that says what the exponent shows. */
+ * -0.17 per period, far beyond its standard error, while its section does not repeat (its
+ * return distances hundreds of tolerances, measured scatter included). A torus has
+ * lambda_max = 0, so it is no torus: unresolved, never quasi-periodic (issue 15), and a
+ * one-line note counts it. */
 static void
-test_a_quasi_periodic_point_with_a_clearly_negative_exponent_is_flagged(void **state)
+test_a_point_with_a_clearly_negative_exponent_and_no_period_is_unresolved(void **state)
 {
     (void)state;
     const char *a[] = {"sweep",
@@ -428,9 +429,11 @@ test_a_quasi_periodic_point_with_a_clearly_negative_exponent_is_flagged(void **s
                        NULL};
     tu_result r = run_args(a);
     assert_int_equal(r.status, 0);
-    tu_assert_contains(r.out, "\"quasi-periodic\"");
-    tu_assert_contains(r.err, "gearrig: warning: 1 of 1 sweep points read quasi-periodic with "
-                              "lambda_max clearly negative, the first at speed = 1");
+    tu_assert_contains(r.out, "\"unresolved\"");
+    assert_null(strstr(r.out, "quasi-periodic"));
+    tu_assert_contains(r.err, "gearrig: warning: 1 of 1 sweep points unresolved (lambda_max "
+                              "clearly negative, no period up to 64 within the measured "
+                              "same-point tolerance), the first at speed = 1");
     tu_run_free(&r);
 }
 
@@ -549,7 +552,7 @@ main(void)
         cmocka_unit_test(test_a_failed_point_shows_dashes_for_its_dte_range),
         cmocka_unit_test(test_a_csv_on_stdout_is_alone_there),
         cmocka_unit_test(test_the_default_is_two_chains_and_one_for_one_step),
-        cmocka_unit_test(test_a_quasi_periodic_point_with_a_clearly_negative_exponent_is_flagged),
+        cmocka_unit_test(test_a_point_with_a_clearly_negative_exponent_and_no_period_is_unresolved),
         cmocka_unit_test(test_floquet_fills_the_verdict_of_every_point_and_only_when_asked),
         cmocka_unit_test(test_orbit_refuses_too_few_periods_and_names_each_option),
     };

@@ -1,11 +1,10 @@
 /* tests/test_sweep_out.c: the outputs of a gear-model sweep (sweep_out.h).
  *
- * A sweep of three hand-made points (a period-1 orbit with an exponent, a quasi-periodic
- * one whose exponent contracts, a failed one) of the GMBP's model: the rows' DTE extent is
+ * A sweep of three hand-made points (a period-1 orbit with an exponent, an unresolved one
+ * whose exponent contracts, a failed one) of the GMBP's model: the rows' DTE extent is
  * checked against gr_gearsys_dte at each sample computed here, the table and JSON against
- * the formats docs/sweeps.md gives, the contracting rule against its threshold
- * max(0.01, 3 se) worked by hand, and the --points CSV by its row count and values; the
- * progress line by its counts.
+ * the formats docs/sweeps.md gives, the note on unresolved points by its count, and the
+ * --points CSV by its row count and values; the progress line by its counts.
  */
 #include "testutil.h"
 
@@ -45,12 +44,13 @@ setup(void **state)
                                  .has_lyap = true,
                                  .cls = {.motion = GR_MOTION_PERIODIC, .period = 1},
                                  .lyap = {.per_time = -0.125, .per_period = -0.5}};
-    /* -0.05 per period, se 0.001: beyond the bar max(0.01, 0.003) = 0.01, so contracting */
+    /* -0.05 per period, se 0.001: beyond the bar max(0.01, 0.003) = 0.01, so a sink, and its
+     * two samples do not repeat: unresolved (gr_poincare_classify) */
     f->pts[1] = (gr_sweep_point){.param = 1.5,
                                  .direction = -1,
                                  .samples = two,
                                  .has_lyap = true,
-                                 .cls = {.motion = GR_MOTION_QUASIPERIODIC},
+                                 .cls = {.motion = GR_MOTION_UNRESOLVED},
                                  .lyap = {.per_period = -0.05, .se_per_period = 0.001}};
     f->pts[2] = (gr_sweep_point){.param = 2.0,
                                  .direction = -1,
@@ -164,18 +164,18 @@ test_json_keeps_values_whole_and_counts_the_failed(void **state)
 }
 
 static void
-test_contracting_rule_uses_max_of_001_and_three_standard_errors(void **state)
+test_the_note_counts_the_unresolved_points_and_only_them(void **state)
 {
     fixture *f = *state;
     char msg[2048];
-    assert_true(gr_sweep_out_contracting(&f->in, &f->s, msg, sizeof msg));
-    assert_non_null(strstr(msg, "1 of 3 sweep points read quasi-periodic"));
+    assert_true(gr_sweep_out_unresolved(&f->in, &f->s, msg, sizeof msg));
+    assert_non_null(strstr(msg, "1 of 3 sweep points unresolved"));
     assert_non_null(strstr(msg, "the first at backlash = 1.5 (-0.05 per period)"));
-    f->pts[1].lyap.se_per_period = 0.02; /* bar 0.06 > 0.05: within the noise */
-    assert_false(gr_sweep_out_contracting(&f->in, &f->s, msg, sizeof msg));
-    f->pts[1].lyap.se_per_period = 0.0;
-    f->pts[1].lyap.per_period = -0.009; /* bar 0.01 > 0.009 */
-    assert_false(gr_sweep_out_contracting(&f->in, &f->s, msg, sizeof msg));
+    assert_non_null(strstr(msg, "'configs/gmbp.ini'"));
+    /* the rule itself (the bar max(0.01, 3 se)) is gr_poincare_classify's, tested there; a
+     * quasi-periodic point is no longer noted whatever its exponent */
+    f->pts[1].cls.motion = GR_MOTION_QUASIPERIODIC;
+    assert_false(gr_sweep_out_unresolved(&f->in, &f->s, msg, sizeof msg));
     assert_string_equal(msg, "");
 }
 
@@ -250,8 +250,8 @@ main(void)
                                         setup, teardown),
         cmocka_unit_test_setup_teardown(test_json_keeps_values_whole_and_counts_the_failed, setup,
                                         teardown),
-        cmocka_unit_test_setup_teardown(
-            test_contracting_rule_uses_max_of_001_and_three_standard_errors, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_the_note_counts_the_unresolved_points_and_only_them,
+                                        setup, teardown),
         cmocka_unit_test_setup_teardown(test_failed_message_names_the_first_failure_and_the_config,
                                         setup, teardown),
         cmocka_unit_test_setup_teardown(test_points_csv_has_a_row_per_sample_with_its_dte, setup,

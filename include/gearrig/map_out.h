@@ -11,10 +11,10 @@
 #include <stddef.h>
 
 /* The classes the figure tells apart, in the order of its legend. */
-#define GR_MAP_OUT_NCLASS 7
+#define GR_MAP_OUT_NCLASS 8
 extern const char *const gr_map_out_class_names[GR_MAP_OUT_NCLASS];
 /* A grid point's category: period-1, period-2, period-3 or more, quasi-periodic, chaotic,
- * unsettled, failed (0..6). */
+ * unsettled, unresolved, failed (0..7). */
 int gr_map_out_class_of(const gr_sweep_point *pt);
 
 /* The figure of m at png (and svg beside when not NULL), its description at describe (NULL:
@@ -28,8 +28,8 @@ int gr_map_out_figure(const gr_gearmap *m, const char *png, const char *svg, con
  * plot is not NULL, the figure there with its description at plot's name with .json for its
  * extension (.png replaced, else appended). *failed (may be NULL): the failed grid points.
  * warning (cap bytes, may be NULL): "" or, on rank 0, what the user should know of the
- * result: grid points read quasi-periodic though their exponent is clearly negative
- * (gr_sweep_out_point_contracting), as sweep warns of them. */
+ * result: how many grid points are unresolved (gr_sweep_out_point_unresolved), as sweep
+ * notes them. */
 int gr_map_out_run(const gr_gearmap_cfg *cfg, const char *plot, size_t *failed, char *warning,
                    size_t cap);
 

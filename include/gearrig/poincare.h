@@ -91,10 +91,15 @@ typedef enum {
     GR_MOTION_QUASIPERIODIC, /* bounded, not repeating, not chaotic (see gr_poincare_classify) */
     GR_MOTION_CHAOTIC,       /* positive largest Lyapunov exponent (or the neighbour rule) */
     GR_MOTION_UNSETTLED,     /* the samples were still converging: lengthen the transient */
-    GR_MOTION_FAILED         /* the integration failed (message kept by the caller) */
+    /* lambda_max clearly negative (below -max(lambda_zero, 3 se)), so not a torus, but no
+     * period p <= the longest looked for within the same-point tolerance (issue 15): an orbit
+     * whose period or noise the window cannot resolve. Never written quasi-periodic. */
+    GR_MOTION_UNRESOLVED,
+    GR_MOTION_FAILED /* the integration failed (message kept by the caller) */
 } gr_motion;
 
-const char *gr_poincare_motion_name(gr_motion m); /* "periodic", "quasi-periodic", "chaotic", ... */
+/* "periodic", "quasi-periodic", "chaotic", "unsettled", "unresolved", "failed" */
+const char *gr_poincare_motion_name(gr_motion m);
 
 typedef struct {
     long transient_periods; /* periods integrated and discarded first, >= 0 */
@@ -180,10 +185,14 @@ void gr_poincare_free(gr_poincare *p);
  * order: (1) periodic with the smallest p <= period_max whose every return distance
  * |y_{k+p} - y_k| is within the same-point tolerance; (2) unsettled when the smallest
  * median return distance over p still falls by more than settle_ratio across the window;
- * (3) with an exponent: chaotic if lambda > max(lambda_zero, 3 se), else quasi-periodic
- * (which includes periods longer than period_max, which a finite window cannot tell
- * apart); (4) without: the nearest-neighbour rule, chaotic if the mean log stretching of
- * nearest sample pairs over one period exceeds nu_chaos, else quasi-periodic. */
+ * (3) with an exponent: chaotic if lambda > bar = max(lambda_zero, 3 se); below -bar (a
+ * sink, no torus) periodic with the smallest p <= count / 2 (at most 64) that repeats
+ * within the tolerance, else unresolved; quasi-periodic only when |lambda| <= bar;
+ * (4) without: the nearest-neighbour rule, chaotic if the mean log stretching of
+ * nearest sample pairs over one period exceeds nu_chaos, else quasi-periodic (which
+ * includes periods longer than period_max, which a window without an exponent cannot
+ * tell apart). The sweep engine re-tests an unresolved point's period with the tolerance
+ * widened to the integrator's measured scatter on the orbit (gr_poincare_scatter). */
 int gr_poincare_classify(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *cfg,
                          double lambda_per_period, double lambda_se_per_period, gr_class *out);
 
@@ -191,6 +200,30 @@ int gr_poincare_classify(const gr_poincare *p, const gr_system *sys, const gr_po
  * period_rtol * max(extent_i, peak_i) + period_atol_factor * atol_i (cfg checked). */
 void gr_poincare_tolerance(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *cfg,
                            double *tol);
+
+/* The longest lag rule (3) tries on a sink: half the samples (so that every point of the
+ * cycle is compared with its return at least once), at most this. */
+#define GR_PERIOD_MAX_SINK 64
+
+/* The smallest lag p, 1 <= p <= lag_max (<= count / 2), at which every return distance
+ * |y_{k+p},i - y_k,i| is within tol_i; 0 when none is. *residual (may be NULL): the largest
+ * return distance at p in units of tol (at the lag with the smallest median when none
+ * repeats). */
+int gr_poincare_period_within(const gr_poincare *p, const double *tol, int lag_max,
+                              double *residual);
+
+/* The integrator's scatter on an orbit, measured: from (t, x0), `periods` periods on two
+ * flows, one at the system's tolerances and one at a tenth of them (rtol at least 1e-14),
+ * and per state the largest difference between the two at the samples t + k T, into
+ * sigma (n values). The finer flow's error is about a tenth of the coarser one's, so sigma
+ * is the coarser flow's own error on this orbit to about 10 %: the scatter of its Poincare
+ * samples about the orbit, which no fixed fraction of a state's size can know (a small
+ * velocity component inherits the error of the large ones). GR_EINVAL when rtol is already
+ * 1e-14; GR_ESOLVER when a flow fails. user is borrowed (the parameter already set).
+ * later (periods x n values, may be NULL): the coarser flow's samples, the orbit's next
+ * `periods` Poincare samples at the system's own tolerances. */
+int gr_poincare_scatter(const gr_system *sys, void *user, double t, const double *x0, double period,
+                        long periods, double *sigma, double *later);
 
 /* The nearest-neighbour stretching rate of rule (4) [1/period]: for each sample k < count - 1,
  * its nearest sample j < count - 1 (j != k, the smallest j among equal distances) among

@@ -81,15 +81,12 @@ int gr_sweep_out_write(const gr_sweep_out_files *f, const gr_sweep *s, int run_r
  * 'config'") into msg; false (msg "") when none failed. */
 bool gr_sweep_out_failed(const gr_sweep_out_info *in, const gr_sweep *s, char *msg, size_t cap);
 
-/* A point read quasi-periodic whose exponent lies below zero beyond max(0.01, 3 standard
- * errors) per period is no torus: still converging, or a cycle longer than the 16 periods
- * looked for. The warning saying so (how many, the first) into msg; false when none. */
-/* pt reads quasi-periodic with lambda_max clearly negative (below -max(0.01, 3 standard
- * errors)): not a torus, but an orbit still converging or of a period beyond the longest
- * looked for (docs/sweeps.md). */
-bool gr_sweep_out_point_contracting(const gr_sweep_point *pt);
-bool gr_sweep_out_contracting(const gr_sweep_out_info *in, const gr_sweep *s, char *msg,
-                              size_t cap);
+/* pt is unresolved (poincare.h): lambda_max below -max(0.01, 3 standard errors) per period,
+ * so no torus, and no period found even with the tolerance widened to the measured scatter
+ * (docs/sweeps.md). Such a point was written quasi-periodic before issue 15. */
+bool gr_sweep_out_point_unresolved(const gr_sweep_point *pt);
+/* The one-line note counting them (how many, the first) into msg; false (msg "") when none. */
+bool gr_sweep_out_unresolved(const gr_sweep_out_info *in, const gr_sweep *s, char *msg, size_t cap);
 
 /* The progress call of a sweep (gr_sweep_cfg.progress) on the gr_progress line ctx
  * (progress.h): points done, their rate, the time left; the line ends with the last. */

@@ -204,8 +204,8 @@ open_model(const options *o, const char *config, gr_gearsys_param which, const g
 
 /* What the run's end says on stderr, and the exit status: the outputs keep the failed
  * points; the status tells a script or CI that the sweep is incomplete (rank 0 alone
- * speaks under MPI). A torus has lambda_max = 0: a quasi-periodic point contracting beyond
- * the chaotic side's bar is flagged (sweep_out.h), its class kept as docs/sweeps.md gives. */
+ * speaks under MPI). Unresolved points (clearly contracting, no period found) are counted in
+ * a one-line note (sweep_out.h). */
 static int
 finish(const options *o, const gr_sweep_out_info *in, const gr_sweep *s, int rc, bool writer)
 {
@@ -217,7 +217,7 @@ finish(const options *o, const gr_sweep_out_info *in, const gr_sweep *s, int rc,
         if (!o->allow_failed)
             status = CLI_EXIT_FAIL;
     }
-    if (status == CLI_EXIT_OK && gr_sweep_out_contracting(in, s, msg, sizeof msg) && writer)
+    if (status == CLI_EXIT_OK && gr_sweep_out_unresolved(in, s, msg, sizeof msg) && writer)
         cli_warn("%s", msg);
     return status;
 }

@@ -373,25 +373,37 @@ made_under(const gr_json *s, const char *name, double v)
 }
 
 /* gmbp_chaos_narrower on one sweep s (NULL: none made) into r. Two zero widths say nothing
- * about which chaos interval is smaller: undecided, not fails. */
+ * about which chaos interval is smaller: undecided, not fails. The widths count chaotic
+ * points alone; the unresolved ones (clearly contracting, period not found: neither chaotic
+ * nor quasi-periodic) are given beside them, so that the verdict says how many points it
+ * could not place (a summary.json from before issue 15 has no count: not shown). */
 static void
 judge_sweep(const gr_claims *c, const gr_json *s, int src, gr_claim_result *r)
 {
-    double wg = NAN, wo = NAN;
+    double wg = NAN, wo = NAN, ug = NAN, uo = NAN;
     const gr_json *ds = gr_json_get(s, "designs");
     for (size_t j = 0; j < gr_json_size(ds); j++) {
         const gr_json *d = gr_json_at(ds, j);
         const char *name = gr_json_string(gr_json_get(d, "design"));
-        double w;
+        double w, u = NAN;
         if (!name || !gr_json_number(gr_json_get(d, "chaotic_width"), &w))
             continue;
-        if (!strcmp(name, c->gmbp))
+        if (!gr_json_number(gr_json_get(d, "unresolved_points"), &u))
+            u = NAN;
+        if (!strcmp(name, c->gmbp)) {
             wg = w;
-        else if (!strcmp(name, c->osg))
+            ug = u;
+        } else if (!strcmp(name, c->osg)) {
             wo = w;
+            uo = u;
+        }
     }
     add_value(r, "gmbp_chaotic_width", wg);
     add_value(r, "osg_chaotic_width", wo);
+    if (!isnan(ug) && !isnan(uo)) {
+        add_value(r, "gmbp_unresolved_points", ug);
+        add_value(r, "osg_unresolved_points", uo);
+    }
     if (isnan(wg) || isnan(wo) || src != GR_SOURCE_SIMULATION)
         r->verdict = GR_VERDICT_MISSING;
     else if (wg == 0 && wo == 0)

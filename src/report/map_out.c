@@ -16,21 +16,23 @@
 #include <string.h>
 
 const char *const gr_map_out_class_names[GR_MAP_OUT_NCLASS] = {
-    "period-1", "period-2", "period-3 or more", "quasi-periodic", "chaotic", "unsettled", "failed"};
+    "period-1", "period-2",  "period-3 or more", "quasi-periodic",
+    "chaotic",  "unsettled", "unresolved",       "failed"};
 
 int
 gr_map_out_class_of(const gr_sweep_point *pt)
 {
     if (pt->status != GR_OK)
-        return 6;
+        return 7;
     switch (pt->cls.motion) {
     case GR_MOTION_PERIODIC: return pt->cls.period <= 1 ? 0 : pt->cls.period == 2 ? 1 : 2;
     case GR_MOTION_QUASIPERIODIC: return 3;
     case GR_MOTION_CHAOTIC: return 4;
     case GR_MOTION_UNSETTLED: return 5;
-    case GR_MOTION_FAILED: return 6;
+    case GR_MOTION_UNRESOLVED: return 6;
+    case GR_MOTION_FAILED: return 7;
     }
-    return 6;
+    return 7;
 }
 
 /* The outer edges of cells centred on n values from a to b. */
@@ -117,9 +119,9 @@ gr_map_out_figure(const gr_gearmap *m, const char *png, const char *svg, const c
     return rc;
 }
 
-/* The warning of gr_map_out_run on contracting points, "" when there are none. */
+/* The note of gr_map_out_run counting unresolved points, "" when there are none. */
 static void
-contracting_warning(const gr_gearmap *m, const gr_gearmap_cfg *cfg, char *out, size_t cap)
+unresolved_note(const gr_gearmap *m, const gr_gearmap_cfg *cfg, char *out, size_t cap)
 {
     size_t n = 0, total = 0;
     const gr_sweep_point *first = NULL;
@@ -130,7 +132,7 @@ contracting_warning(const gr_gearmap *m, const gr_gearmap_cfg *cfg, char *out, s
             for (size_t k = 0; k < m->map[d].row[j].count; k++) {
                 const gr_sweep_point *pt = &m->map[d].row[j].pts[k];
                 total++;
-                if (!gr_sweep_out_point_contracting(pt))
+                if (!gr_sweep_out_point_unresolved(pt))
                     continue;
                 if (n++ == 0) {
                     first = pt;
@@ -144,12 +146,11 @@ contracting_warning(const gr_gearmap *m, const gr_gearmap_cfg *cfg, char *out, s
         return;
     }
     snprintf(out, cap,
-             "%zu of %zu grid points read quasi-periodic with lambda_max clearly negative, the "
-             "first %s at Omega = %g, %s = %g (%.4g per period): not a torus but still "
-             "converging or of a period beyond %d; lengthen --transient-periods or add "
-             "--floquet: '%s'",
-             n, total, first_design, first->param, m->map[0].y_name, first_y,
-             first->lyap.per_period, GR_PERIOD_MAX_DEFAULT, first_config);
+             "%zu of %zu grid points unresolved (lambda_max clearly negative, no period up "
+             "to %d within the measured same-point tolerance), the first %s at Omega = %g, "
+             "%s = %g (%.4g per period); lengthen --transient-periods or add --floquet: '%s'",
+             n, total, GR_PERIOD_MAX_SINK, first_design, first->param, m->map[0].y_name, first_y,
+             first->has_lyap ? first->lyap.per_period : NAN, first_config);
 }
 
 int
@@ -163,7 +164,7 @@ gr_map_out_run(const gr_gearmap_cfg *cfg, const char *plot, size_t *failed, char
     if (rc == GR_OK && failed)
         *failed = m.failed;
     if (rc == GR_OK && warning && cap && gr_sweep_mpi_rank() == 0)
-        contracting_warning(&m, cfg, warning, cap);
+        unresolved_note(&m, cfg, warning, cap);
     if (rc == GR_OK && gr_sweep_mpi_rank() == 0)
         rc = gr_gearmap_write_csv(&m, cfg->csv);
     if (rc == GR_OK && plot && gr_sweep_mpi_rank() == 0) {

@@ -77,18 +77,20 @@ sweeps_html(FILE *f, const char *dir, const sweeps *w, int *rc)
         if (!isnan(d->static_error_um)) /* the sweep's own e of Eq. (9), an assumption */
             fprintf(f, ", static error e = %g um (assumed)", d->static_error_um);
         fputs("</h3>\n<table><tr><th class=l>design</th><th>points</th><th>periodic</th>"
-              "<th>quasi</th><th>chaotic</th><th>other</th><th>chaotic width</th>"
-              "<th class=l>chaotic at</th></tr>\n",
+              "<th>quasi</th><th>chaotic</th><th>unresolved</th><th>other</th>"
+              "<th>chaotic width</th><th class=l>chaotic at</th></tr>\n",
               f);
         for (size_t k = 0; k < w->ndesigns; k++) {
             const sweep_run *r = &d->run[k];
-            size_t cnt[5] = {0};
+            size_t cnt[4] = {0}; /* periodic, quasi-periodic, chaotic, other */
             for (size_t j = 0; j < r->n; j++)
-                cnt[r->motion[j] <= 2 ? r->motion[j] : 3]++;
+                if (r->motion[j] != GR_MOTION_UNRESOLVED)
+                    cnt[r->motion[j] <= 2 ? r->motion[j] : 3]++;
             fprintf(f,
                     "<tr><td class=l>%s</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td>"
-                    "<td>%zu</td><td>%.4g</td><td class=l>",
-                    w->name[k], r->n, cnt[0], cnt[1], cnt[2], cnt[3], r->chaotic_width);
+                    "<td>%zu</td><td>%zu</td><td>%.4g</td><td class=l>",
+                    w->name[k], r->n, cnt[0], cnt[1], cnt[2], r->unresolved, cnt[3],
+                    r->chaotic_width);
             for (size_t j = 0; j < r->n; j++)
                 if (r->motion[j] == GR_MOTION_CHAOTIC)
                     fprintf(f, "%.4g ", r->param[j]);

@@ -107,6 +107,7 @@ sweeps_json(gr_json *arr, const sweeps *w)
             gr_json *e = gr_json_add_object(ds, NULL);
             gr_json_add_string(e, "design", w->name[k]);
             gr_json_add_number(e, "chaotic_width", r->chaotic_width);
+            gr_json_add_int(e, "unresolved_points", (long)r->unresolved);
             report_floquet_json(e, r);
             gr_json *pts = gr_json_add_array(e, "points");
             for (size_t j = 0; j < r->n; j++) {

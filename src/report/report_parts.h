@@ -48,6 +48,7 @@ typedef struct {
     double *pts_x, *pts_y; /* every Poincare sample: param, DTE */
     size_t npts;
     double chaotic_width; /* total parameter width classified chaotic */
+    size_t unresolved;    /* points classified unresolved (never counted as chaotic) */
     /* The Floquet check (report_floquet.c): the sweep's CSV in the report folder, the
      * points with a multiplier summary, the crossings (gr_bifurcation_find; ncross_all may
      * exceed the REPORT_MAX_CROSSINGS kept) and where each is drawn: the DTE at the last
@@ -136,7 +137,7 @@ typedef struct {
 
 /* The report's coarse map of Omega x static error (report_map.c), what the page and
  * summary.json say of it. */
-#define REPORT_MAP_NCLASS 7
+#define REPORT_MAP_NCLASS 8
 typedef struct {
     bool done;
     size_t nx, ny, ndesigns;

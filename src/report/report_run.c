@@ -131,6 +131,8 @@ run_sweep(const char *dir, sweeps *w, size_t study, size_t di, char *name, size_
         /* Each chaotic point stands for one step of the parameter. */
         if (pt->cls.motion == GR_MOTION_CHAOTIC)
             r->chaotic_width += fabs(step);
+        if (pt->cls.motion == GR_MOTION_UNRESOLVED)
+            r->unresolved++;
     }
     r->n = n;
     if (rc == GR_OK)

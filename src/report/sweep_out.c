@@ -222,34 +222,33 @@ gr_sweep_out_failed(const gr_sweep_out_info *in, const gr_sweep *s, char *msg, s
 }
 
 bool
-gr_sweep_out_point_contracting(const gr_sweep_point *pt)
+gr_sweep_out_point_unresolved(const gr_sweep_point *pt)
 {
-    double bar = fmax(0.01, 3.0 * pt->lyap.se_per_period);
-    return pt->has_lyap && pt->cls.motion == GR_MOTION_QUASIPERIODIC && pt->lyap.per_period < -bar;
+    return pt->status == GR_OK && pt->cls.motion == GR_MOTION_UNRESOLVED;
 }
 
 bool
-gr_sweep_out_contracting(const gr_sweep_out_info *in, const gr_sweep *s, char *msg, size_t cap)
+gr_sweep_out_unresolved(const gr_sweep_out_info *in, const gr_sweep *s, char *msg, size_t cap)
 {
-    size_t contracting = 0;
+    size_t unresolved = 0;
     const gr_sweep_point *first = NULL;
     for (size_t i = 0; i < s->count; i++) {
         const gr_sweep_point *pt = &s->pts[i];
-        if (gr_sweep_out_point_contracting(pt)) {
-            contracting++;
+        if (gr_sweep_out_point_unresolved(pt)) {
+            unresolved++;
             if (!first)
                 first = pt;
         }
     }
     msg[0] = '\0';
-    if (contracting == 0)
+    if (unresolved == 0)
         return false;
     snprintf(msg, cap,
-             "%zu of %zu sweep points read quasi-periodic with lambda_max clearly "
-             "negative, the first at %s = %g (%.4g per period): not a torus but still "
-             "converging or of a period beyond %d; lengthen --transient-periods: '%s'",
-             contracting, s->count, in->param, first->param, first->lyap.per_period,
-             GR_PERIOD_MAX_DEFAULT, in->config);
+             "%zu of %zu sweep points unresolved (lambda_max clearly negative, no period up to "
+             "%d within the measured same-point tolerance), the first at %s = %g (%.4g per "
+             "period); lengthen --transient-periods or add --floquet: '%s'",
+             unresolved, s->count, GR_PERIOD_MAX_SINK, in->param, first->param,
+             first->has_lyap ? first->lyap.per_period : NAN, in->config);
     return true;
 }
 

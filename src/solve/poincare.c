@@ -68,6 +68,7 @@ gr_poincare_motion_name(gr_motion m)
     case GR_MOTION_QUASIPERIODIC: return "quasi-periodic";
     case GR_MOTION_CHAOTIC: return "chaotic";
     case GR_MOTION_UNSETTLED: return "unsettled";
+    case GR_MOTION_UNRESOLVED: return "unresolved";
     case GR_MOTION_FAILED: return "failed";
     }
     return "unknown";
@@ -681,6 +682,95 @@ still_converging(const gr_poincare *p, const double *tol, size_t best_p, double 
 }
 
 int
+gr_poincare_period_within(const gr_poincare *p, const double *tol, int lag_max, double *residual)
+{
+    const size_t m = p->count;
+    size_t lmax = lag_max > 0 ? (size_t)lag_max : 0;
+    if (lmax > m / 2)
+        lmax = m / 2;
+    double *e = malloc((m + 1) * sizeof *e);
+    if (!e) {
+        if (residual)
+            *residual = NAN;
+        return 0;
+    }
+    double best_median = INFINITY, best_worst = NAN;
+    int found = 0;
+    for (size_t lag = 1; lag <= lmax && !found; lag++) {
+        double worst = 0.0;
+        size_t ne = m - lag;
+        for (size_t k = 0; k < ne; k++) {
+            e[k] = return_distance(p, tol, k, lag);
+            if (e[k] > worst || isnan(e[k]))
+                worst = e[k];
+        }
+        if (worst <= 1.0) {
+            found = (int)lag;
+            best_worst = worst;
+            break;
+        }
+        double med = median(e, ne);
+        if (med < best_median || lag == 1) {
+            best_median = med;
+            best_worst = worst;
+        }
+    }
+    free(e);
+    if (residual)
+        *residual = best_worst;
+    return found;
+}
+
+int
+gr_poincare_scatter(const gr_system *sys, void *user, double t, const double *x0, double period,
+                    long periods, double *sigma, double *later)
+{
+    const size_t n = sys->n;
+    if (!(sys->ode.rtol > 1e-14))
+        return gr_error(GR_EINVAL, "cannot measure the scatter below rtol 1e-14: '%g'",
+                        sys->ode.rtol);
+    gr_system fine = *sys;
+    fine.ode.rtol = fmax(sys->ode.rtol / 10.0, 1e-14);
+    fine.ode.atol = sys->ode.atol / 10.0;
+    double *atol = sys->ode.atol_vec ? malloc(n * sizeof *atol) : NULL;
+    double *ya = malloc(2 * n * sizeof *ya);
+    gr_flow *a = NULL, *b = NULL;
+    int rc = GR_ENOMEM;
+    if (!ya || (sys->ode.atol_vec && !atol)) {
+        gr_error(GR_ENOMEM, "out of memory measuring the scatter: '%zu'", n);
+        goto out;
+    }
+    if (atol) {
+        for (size_t i = 0; i < n; i++)
+            atol[i] = sys->ode.atol_vec[i] / 10.0;
+        fine.ode.atol_vec = atol;
+    }
+    rc = GR_ESOLVER;
+    if (!(a = gr_poincare_flow_create(sys, user, t, x0))
+        || !(b = gr_poincare_flow_create(&fine, user, t, x0)))
+        goto out;
+    for (size_t i = 0; i < n; i++)
+        sigma[i] = 0.0;
+    rc = GR_OK;
+    for (long k = 1; k <= periods && rc == GR_OK; k++) {
+        double tk = t + (double)k * period;
+        rc = gr_poincare_flow_advance(a, tk, ya);
+        if (rc == GR_OK)
+            rc = gr_poincare_flow_advance(b, tk, ya + n);
+        for (size_t i = 0; rc == GR_OK && i < n; i++)
+            sigma[i] = fmax(sigma[i], fabs(ya[i] - ya[n + i]));
+        if (rc == GR_OK && later)
+            memcpy(later + (size_t)(k - 1) * n, ya, n * sizeof *ya);
+    }
+out:
+    gr_poincare_flow_destroy(a);
+    gr_poincare_flow_destroy(b);
+    free(atol);
+    free(ya);
+    return rc;
+}
+
+int
 gr_poincare_classify(const gr_poincare *p, const gr_system *sys, const gr_poincare_cfg *cfg,
                      double lambda_per_period, double lambda_se_per_period, gr_class *out)
 {
@@ -739,7 +829,24 @@ gr_poincare_classify(const gr_poincare *p, const gr_system *sys, const gr_poinca
         double se = isfinite(lambda_se_per_period) ? lambda_se_per_period : 0.0;
         double bar = fmax(cfg->lambda_zero_per_period, 3.0 * se);
         out->lambda_used = true;
-        out->motion = lambda_per_period > bar ? GR_MOTION_CHAOTIC : GR_MOTION_QUASIPERIODIC;
+        if (lambda_per_period > bar) {
+            out->motion = GR_MOTION_CHAOTIC;
+        } else if (lambda_per_period < -bar) {
+            /* A sink: every neighbouring orbit falls onto it, so it is a periodic orbit and
+             * no torus (whose exponent is 0). Its period may lie beyond period_max: look as
+             * far as the window compares every point with its return. */
+            double res = NAN;
+            int q = gr_poincare_period_within(p, tol, GR_PERIOD_MAX_SINK, &res);
+            if (q > 0) {
+                out->motion = GR_MOTION_PERIODIC;
+                out->period = q;
+                out->residual = res;
+            } else {
+                out->motion = GR_MOTION_UNRESOLVED;
+            }
+        } else {
+            out->motion = GR_MOTION_QUASIPERIODIC;
+        }
     } else {
         out->nu_per_period = gr_poincare_neighbour_stretching(p, tol);
         out->motion =

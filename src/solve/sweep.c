@@ -104,6 +104,72 @@ user_for(const job *j, double param)
     return u;
 }
 
+/* The most the measured scatter may widen a state's same-point tolerance to: 1e-3 of the
+ * state's size, one pixel of a bifurcation diagram (docs/sweeps.md). Noise coarser than that
+ * resolves nothing. */
+#define GR_SCATTER_TOL_MAX 1e-3
+
+/* An unresolved point (a sink whose samples repeat at no period within the tolerance, see
+ * gr_poincare_classify): measure the integrator's scatter on its own orbit
+ * (gr_poincare_scatter, sample_periods more periods from its last sample) and re-test the
+ * period with state i's tolerance widened to max(tol_i, 4 sigma_i): a return distance is
+ * the difference of two samples' errors, each up to sigma_i, and the samples' errors are
+ * another realisation of the measured ones (another factor 2). Found where it was asked for
+ * (issue 15): the fixed 1e-5 of a small velocity component's size is below the noise it
+ * inherits from the large ones (OSG at Omega 3: 4 sigma = 2 tol on the five velocities).
+ * First on the point's own samples, then on the measuring run's samples at the point's own
+ * tolerances, which are the same orbit sample_periods periods further on (a sink still
+ * closing in, more sampled periods). The point stays unresolved when the scatter exceeds
+ * GR_SCATTER_TOL_MAX or no period fits either; residual_tol is then the later samples'
+ * distance in units of the widened tolerance. Depends on the point alone, so the result is
+ * the same on any thread. */
+static void
+resolve_point(const job *j, gr_sweep_point *pt)
+{
+    const gr_poincare *p = &pt->samples;
+    const size_t n = p->n, m = p->count;
+    if (m < 2)
+        return;
+    double *tol = malloc((2 * n + m * n) * sizeof *tol);
+    void *u = tol ? user_for(j, pt->param) : NULL;
+    if (!u) {
+        free(tol);
+        gr_error_clear();
+        return;
+    }
+    double *sigma = tol + n, *later = tol + 2 * n;
+    const double t = p->t_first + (double)(m - 1) * p->period;
+    int rc =
+        gr_poincare_scatter(j->sys, u, t, p->pts + (m - 1) * n, p->period, (long)m, sigma, later);
+    bool usable = rc == GR_OK;
+    if (usable) {
+        gr_poincare_tolerance(p, j->sys, &j->pc, tol);
+        for (size_t i = 0; i < n; i++) {
+            double w = 4.0 * sigma[i];
+            if (!(w <= GR_SCATTER_TOL_MAX * fmax(p->extent[i], p->peak[i])) && w > tol[i])
+                usable = false;
+            tol[i] = fmax(tol[i], w);
+        }
+    }
+    double res = NAN;
+    int q = usable ? gr_poincare_period_within(p, tol, GR_PERIOD_MAX_SINK, &res) : 0;
+    if (usable && q == 0) {
+        gr_poincare on = *p; /* the same orbit further on: its extent and peak are p's */
+        on.pts = later;
+        on.t_first = t + p->period;
+        q = gr_poincare_period_within(&on, tol, GR_PERIOD_MAX_SINK, &res);
+    }
+    if (q > 0) {
+        pt->cls.motion = GR_MOTION_PERIODIC;
+        pt->cls.period = q;
+    }
+    if (usable)
+        pt->cls.residual = res;
+    gr_error_clear();
+    free(u);
+    free(tol);
+}
+
 /* A point with all its work done: classify it (it needs its exponent), then hand it to
  * on_point. Classification depends on the point alone, so where it runs does not matter. */
 static void
@@ -115,6 +181,8 @@ finish_point(job *j, gr_sweep_point *pt)
         int rc = gr_poincare_classify(&pt->samples, j->sys, &j->pc, lam, se, &pt->cls);
         if (rc != GR_OK)
             fail_point(pt, rc);
+        else if (pt->cls.motion == GR_MOTION_UNRESOLVED)
+            resolve_point(j, pt);
     }
     if (j->cfg->on_point) {
 #pragma omp critical(gr_sweep_on_point)
@@ -1380,11 +1448,14 @@ journal_header(const gr_system *sys, const gr_sweep_cfg *cfg)
     if (strchr(tag, '\n') || strchr(tag, '#'))
         return NULL; /* the header is one line, and '#' starts its hash */
     linebuf b = {0};
+    /* sinks=scatter: a clearly contracting point is resolved through the measured scatter or
+     * unresolved (resolve_point); a journal of the rule before it, which wrote such points
+     * quasi-periodic, is refused at this field rather than resumed with the old classes. */
     lb_printf(&b,
               "%s n=%zu nout=%zu param=%s from=%.17g to=%.17g steps=%ld direction=%d "
               "chains=%ld continue=%d transient=%ld samples=%ld period_max=%d "
               "period_rtol=%.17g period_atol_factor=%.17g settle_ratio=%.17g "
-              "lambda_zero=%.17g nu_chaos=%.17g lyapunov=%d lyap_periods=%ld "
+              "lambda_zero=%.17g nu_chaos=%.17g sinks=scatter lyapunov=%d lyap_periods=%ld "
               "renorm=%ld d0=%.17g batches=%ld rtol=%.17g atol=%.17g y0=",
               JOURNAL_MAGIC, sys->n, sys->nout, sys->param_name ? sys->param_name : "", cfg->from,
               cfg->to, cfg->steps, (int)cfg->direction, cfg->chains ? cfg->chains : 1,
