@@ -244,6 +244,55 @@ test_stacked_panels_share_x_and_keep_their_own_y(void **state)
     tu_rmdir(dir);
 }
 
+/* Markers' labels do not overlap (the report's bifurcation figures: two designs' lambda = 0
+ * markers a few hundredths apart printed their labels over each other). On x 0-3 in a
+ * 720 px figure the plot is about 0.63 * 720 = 450 px wide, so a 10-glyph label (about 7 px
+ * a glyph at the figure's character height) spans some 70 px = 0.47 in x: markers at 1.00
+ * and 1.05 must take two rows, a third at 1.08 a third row, and one at 2.6 (1.5 away, three
+ * label lengths) the first row again, its label left of it (to the right it would end at
+ * 2.6 + 1.15 * 0.4 = 3.06, past the edge). The rows are read from the figure's description.
+ * The GEARRIG_TEST_KEEP_FIGURE variable names a file to copy the PNG to, to look at it. */
+static void
+test_nearby_markers_labels_take_separate_rows(void **state)
+{
+    (void)state;
+    char *dir = tu_tempdir();
+    char *png = strdup(tu_path(dir, "v.png")), *js = strdup(tu_path(dir, "v.json"));
+    double x[4] = {0, 1, 2, 3}, y[4] = {0.5, -0.2, 0.1, -0.4};
+    gr_plot_series s = {x, y, 4, "GMBP", false};
+    gr_plot_panel p[2] = {{.series = &s, .nseries = 1, .ylabel = "DTE", .ymin = NAN, .ymax = NAN},
+                          {.series = &s, .nseries = 1, .ylabel = "#gl", .ymin = NAN, .ymax = NAN}};
+    double vl[4] = {1.0, 1.05, 1.08, 2.6};
+    const char *vlab[4] = {"GMBP #gl=0", "OSG #gl=0", "GMBP #gl=0", "OSG #gl=0"};
+    gr_plot_cfg c = line_cfg();
+    c.describe = js;
+    c.vlines = vl;
+    c.vlabels = vlab;
+    c.nvlines = 4;
+    c.width_px = 720;
+    c.height_px = 600;
+    assert_int_equal(gr_plot_panels(png, NULL, &c, p, 2), GR_OK);
+    const char *keep = getenv("GEARRIG_TEST_KEEP_FIGURE");
+    if (keep) {
+        char cmd[8192];
+        snprintf(cmd, sizeof cmd, "cp '%s' '%s'", png, keep);
+        assert_int_equal(system(cmd), 0);
+    }
+    gr_json *d = described(js);
+    const gr_json *mk = gr_json_get(d, "markers");
+    assert_int_equal(gr_json_size(mk), 4);
+    double row[4];
+    for (size_t i = 0; i < 4; i++)
+        assert_true(gr_json_number(gr_json_get(gr_json_at(mk, i), "label_row"), &row[i]));
+    assert_true(row[0] == 0 && row[1] == 1 && row[2] == 2 && row[3] == 0);
+    assert_string_equal(gr_json_string(gr_json_get(gr_json_at(mk, 0), "label_side")), "right");
+    assert_string_equal(gr_json_string(gr_json_get(gr_json_at(mk, 3), "label_side")), "left");
+    gr_json_destroy(d);
+    free(png);
+    free(js);
+    tu_rmdir(dir);
+}
+
 /* Bars stand on a baseline (dB levels) and refuse a value below it; a colour map is written
  * at its size, its scale from the data, and refuses a grid without cells. */
 static void
@@ -475,6 +524,7 @@ main(void)
         cmocka_unit_test(test_bad_data_and_unwritable_folder_are_refused),
         cmocka_unit_test(test_a_range_from_the_data_keeps_every_curve_off_the_frame),
         cmocka_unit_test(test_stacked_panels_share_x_and_keep_their_own_y),
+        cmocka_unit_test(test_nearby_markers_labels_take_separate_rows),
         cmocka_unit_test(test_bars_on_a_baseline_and_a_colour_map),
         cmocka_unit_test(test_heat_maps_side_by_side_describe_every_cell),
         cmocka_unit_test(test_a_link_at_a_guessable_temporary_name_is_not_followed),

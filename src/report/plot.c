@@ -57,6 +57,11 @@ typedef struct {
     const gr_plot_heat_panel *heat;
     size_t nheat;
     const gr_plot_heat_scale *heat_scale;
+    /* lines: the row of each marker's label (cfg->nvlines; row 0 just under the top of the
+     * first panel, each further row one line lower), then (cfg->nvlines more) 1 where the
+     * label stands left of its marker, laid out when first drawn so that labels of nearby
+     * markers do not overlap nor run off the right edge; NULL: all in row 0, to the right */
+    int *label_row;
 } figure;
 
 static PLINT
@@ -236,6 +241,75 @@ broken_line(const PLFLT *x, const PLFLT *y, size_t n)
     }
 }
 
+/* The glyphs a PLplot label draws: "#gl" is one (a Greek letter), "#d" and "#u" none, "##"
+ * one. */
+static size_t
+glyphs(const char *s)
+{
+    size_t n = 0;
+    for (; *s; s++) {
+        if (s[0] == '#' && s[1]) {
+            s++;
+            if (*s == 'g' && s[1])
+                s++, n++;
+            else if (*s == '#')
+                n++;
+            continue;
+        }
+        n += ((unsigned char)*s & 0xc0) != 0x80; /* UTF-8: lead bytes only */
+    }
+    return n;
+}
+
+/* Lay out the markers' labels of the first panel (in its world coordinates, set): each label
+ * spans [x + 0.15 L, x + 1.15 L] (drawn with just = -0.15), or [x - 1.15 L, x - 0.15 L]
+ * (just = 1.15) where it would run past the right edge, L its length from the character
+ * height (a glyph taken as 0.75 of it, wide for a proportional font, plus half a glyph of
+ * gap); a label takes the first row where it overlaps no label already placed. Before, all
+ * sat in one row, and two designs' lambda = 0 markers a few hundredths apart printed their
+ * labels over each other. */
+static void
+layout_labels(const figure *f)
+{
+    const gr_plot_cfg *c = f->cfg;
+    if (!f->label_row || !c->vlabels)
+        return;
+    PLFLT def_mm, ht_mm, sx0, sx1, sy0, sy1, vx0, vx1, vy0, vy1;
+    plgchr(&def_mm, &ht_mm);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    double view_mm = (sx1 - sx0) * (vx1 - vx0), span = f->x1 - f->x0;
+    double x_per_mm = view_mm > 0.0 && span > 0.0 ? span / view_mm : 0.0;
+    double lo[64], hi[64];
+    int row_of[64];
+    size_t placed = 0;
+    for (size_t i = 0; i < c->nvlines; i++) {
+        f->label_row[i] = 0;
+        f->label_row[c->nvlines + i] = 0;
+        if (!c->vlabels[i] || !(c->vlines[i] >= f->x0 && c->vlines[i] <= f->x1))
+            continue;
+        double len = ((double)glyphs(c->vlabels[i]) + 0.5) * 0.75 * ht_mm * x_per_mm;
+        double a = c->vlines[i] + 0.15 * len, b = a + len;
+        if (b > f->x1 && c->vlines[i] - 1.15 * len >= f->x0) {
+            f->label_row[c->nvlines + i] = 1;
+            b = c->vlines[i] - 0.15 * len;
+            a = b - len;
+        }
+        int row = 0;
+        for (bool clash = true; clash; row += clash) {
+            clash = false;
+            for (size_t k = 0; k < placed && !clash; k++)
+                clash = row_of[k] == row && a < hi[k] && lo[k] < b;
+        }
+        f->label_row[i] = row;
+        if (placed < sizeof lo / sizeof lo[0]) {
+            lo[placed] = a;
+            hi[placed] = b;
+            row_of[placed++] = row;
+        }
+    }
+}
+
 static void
 draw_panels(const figure *f)
 {
@@ -263,6 +337,15 @@ draw_panels(const figure *f)
             plmtex("b", 3.2, 0.5, 0.5, c->xlabel ? c->xlabel : "");
         if (p == 0)
             titles(c);
+        if (p == 0)
+            layout_labels(f);
+        /* a label row is 1.4 character heights, in this panel's world units */
+        PLFLT def_mm, ht_mm, sx0, sx1, sy0, sy1;
+        plgchr(&def_mm, &ht_mm);
+        plgspa(&sx0, &sx1, &sy0, &sy1);
+        double row_h = (sy1 - sy0) * (vt - vb) > 0.0
+                           ? 1.4 * ht_mm * (y1 - y0) / ((sy1 - sy0) * (vt - vb))
+                           : 0.07 * (y1 - y0);
         for (size_t i = 0; i < c->nvlines; i++) {
             if (!(c->vlines[i] >= f->x0 && c->vlines[i] <= f->x1))
                 continue;
@@ -273,7 +356,10 @@ draw_panels(const figure *f)
             pllsty(1);
             plcol0(1);
             if (p == 0 && c->vlabels && c->vlabels[i])
-                plptex(c->vlines[i], y1 - 0.06 * (y1 - y0), 0.0, 0.0, -0.15, c->vlabels[i]);
+                plptex(c->vlines[i],
+                       y1 - 0.06 * (y1 - y0) - (f->label_row ? f->label_row[i] : 0) * row_h, 0.0,
+                       0.0, f->label_row && f->label_row[c->nvlines + i] ? 1.15 : -0.15,
+                       c->vlabels[i]);
         }
         const char *names[MAX_LEGEND];
         PLINT cols[MAX_LEGEND];
@@ -633,6 +719,10 @@ describe(const figure *f, const char *png)
         gr_json *m = gr_json_add_object(mk, NULL);
         gr_json_add_number(m, "x", c->vlines[i]);
         gr_json_add_string(m, "label", c->vlabels ? c->vlabels[i] : NULL);
+        if (f->kind == LINES && f->label_row) { /* where its label was drawn (row 0: the top) */
+            gr_json_add_int(m, "label_row", f->label_row[i]);
+            gr_json_add_string(m, "label_side", f->label_row[c->nvlines + i] ? "left" : "right");
+        }
         gr_json_add_bool(
             m, "drawn",
             (f->kind == LINES && c->vlines[i] >= f->x0 && c->vlines[i] <= f->x1)
@@ -795,7 +885,11 @@ gr_plot_panels(const char *png, const char *svg, const gr_plot_cfg *cfg,
         f.panel[p] = panels[p];
     }
     line_ranges(&f);
-    return draw_all(&f, png, svg);
+    if (cfg->nvlines && !(f.label_row = calloc(2 * cfg->nvlines, sizeof *f.label_row)))
+        return gr_error(GR_ENOMEM, "out of memory for a figure: '%s'", cfg->title);
+    int rc = draw_all(&f, png, svg);
+    free(f.label_row);
+    return rc;
 }
 
 int
