@@ -567,6 +567,55 @@ gr_config_create(const char *path, const gr_key_spec *schema, size_t nkeys)
     return c;
 }
 
+/* ---- one key read without a schema (gr_config_peek) ---- */
+
+typedef struct {
+    FILE *f;
+    const char *section, *key;
+    char *value;
+    size_t cap;
+    int line, lines; /* the key's line; the lines read so far */
+} peek_ctx;
+
+static char *
+peek_reader(char *str, int num, void *stream)
+{
+    peek_ctx *p = stream;
+    if (!fgets(str, num, p->f))
+        return NULL;
+    p->lines++;
+    return str;
+}
+
+static int
+peek_handler(void *user, const char *section, const char *key, const char *value)
+{
+    peek_ctx *p = user;
+    if (p->line == 0 && strcmp(section, p->section) == 0 && strcmp(key, p->key) == 0) {
+        snprintf(p->value, p->cap, "%s", value);
+        p->line = p->lines;
+    }
+    return 1;
+}
+
+int
+gr_config_peek(const char *path, const char *section, const char *key, char *value, size_t cap,
+               int *line)
+{
+    value[0] = '\0';
+    *line = 0;
+    if (strcmp(path, "-") == 0)
+        return GR_OK; /* a stream is read once, by the load that follows */
+    peek_ctx p = {.section = section, .key = key, .value = value, .cap = cap};
+    if (!(p.f = gr_path_open(path, "config")))
+        return gr_error_code();
+    /* a syntax error is the load's to report, with its line; what came before it counts */
+    ini_parse_stream(peek_reader, &p, peek_handler, &p);
+    fclose(p.f);
+    *line = p.line;
+    return GR_OK;
+}
+
 void
 gr_config_destroy(gr_config *c)
 {
@@ -670,4 +719,26 @@ gr_config_family(const gr_config *c, const char *family, const char **names, siz
         n++;
     }
     return n;
+}
+
+void
+gr_config_schema_write(FILE *f, const gr_key_spec *schema, size_t nkeys)
+{
+    fprintf(f, "%-14s %-36s %-7s %-10s %s\n", "section", "key", "type", "required",
+            "range and meaning");
+    for (size_t i = 0; i < nkeys; i++) {
+        const gr_key_spec *k = &schema[i];
+        const char *type = k->type == GR_KEY_REAL     ? "real"
+                           : k->type == GR_KEY_INT    ? "int"
+                           : k->type == GR_KEY_CHOICE ? "choice"
+                                                      : "text";
+        char range[96] = "";
+        if (k->type == GR_KEY_REAL || k->type == GR_KEY_INT)
+            snprintf(range, sizeof range, "%c%g, %g%c ", (k->flags & GR_KEY_MIN_OPEN) ? '(' : '[',
+                     k->min, k->max, (k->flags & GR_KEY_MAX_OPEN) ? ')' : ']');
+        else if (k->type == GR_KEY_CHOICE)
+            snprintf(range, sizeof range, "%s ", k->choices);
+        fprintf(f, "%-14s %-36s %-7s %-10s %s%s\n", k->section, k->key, type,
+                (k->flags & GR_KEY_REQUIRED) ? "required" : "optional", range, k->help);
+    }
 }
