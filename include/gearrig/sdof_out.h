@@ -52,7 +52,7 @@ typedef struct {
 /* Load the config into *m, check the range, run the sweep of cfg (its y0 set here: at rest
  * on the drive flank), write the CSV and points (rank 0), and the table or JSON unless
  * stdout holds a CSV. s (free with gr_sweep_free; it points at m->sys) and in (for
- * gr_sweep_out_failed and gr_sweep_out_contracting: design, config and param; it points
+ * gr_sweep_out_failed and gr_sweep_out_unresolved: design, config and param; it points
  * into m) are filled even on failure. */
 int gr_sdof_out_sweep(const gr_sdof_sweep_opts *o, gr_sweep_cfg *cfg, gr_sdof_model *m, gr_sweep *s,
                       gr_sweep_out_info *in, bool *usage);

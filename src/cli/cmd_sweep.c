@@ -125,8 +125,10 @@ static const cli_command sweep_cmd = {
         "                     [--csv FILE] [--points FILE] [--json] [--allow-failed]\n",
     .about = "Bifurcation data of the dimensionless gear model (Eqs. 14-15): for each value of\n"
              "the parameter, the motion after a transient, sampled once per mesh period, its\n"
-             "class (period-n up to 16, quasi-periodic, chaotic) and, with --lyapunov, its\n"
-             "largest Lyapunov exponent per unit of dimensionless time and per mesh period.\n"
+             "class (period-n up to 16, quasi-periodic, chaotic; with --lyapunov a clearly\n"
+             "negative exponent is periodic or unresolved, never quasi-periodic) and, with\n"
+             "--lyapunov, its largest Lyapunov exponent per unit of dimensionless time and per\n"
+             "mesh period.\n"
              "Each point continues from its neighbour's final state, within its chain.\n",
 };
 
