@@ -289,10 +289,17 @@ test_tables_match_the_recordings_and_sweeps_at_each_value(void **state)
                 const gr_json *pts = gr_json_get(gr_json_at(ds, j), "points");
                 int g = !strcmp(gr_json_string(gr_json_get(gr_json_at(ds, j), "design")), "OSG");
                 assert_int_equal(gr_json_size(pts), 4);
-                for (size_t q = 0; q < gr_json_size(pts); q++)
-                    if (!strcmp(gr_json_string(gr_json_get(gr_json_at(pts, q), "class")),
-                                "chaotic"))
+                double unresolved = 0, said = -1;
+                for (size_t q = 0; q < gr_json_size(pts); q++) {
+                    const char *cls = gr_json_string(gr_json_get(gr_json_at(pts, q), "class"));
+                    if (!strcmp(cls, "chaotic"))
                         width[g] += 0.5; /* (2.5 - 1.0) / 3 */
+                    unresolved += !strcmp(cls, "unresolved");
+                }
+                /* the count the claims quote beside the verdict is the points' own */
+                assert_true(
+                    gr_json_number(gr_json_get(gr_json_at(ds, j), "unresolved_points"), &said));
+                assert_true(said == unresolved);
             }
         }
         assert_true(found);
