@@ -5,7 +5,7 @@
  * the static equilibrium, the progress line, the journal (opened, resumed from, closed),
  * the sweep itself, the CSV, the points and the journal written (sweep_out.h), and the
  * point table or the JSON document on stdout. What is said on stderr goes through the
- * job's say callback; the messages on failed and contracting points come back in the
+ * job's say callback; the messages on failed and unresolved points come back in the
  * result, for the caller to print and to choose its exit status by.
  */
 #ifndef GEARRIG_SWEEP_JOB_H
@@ -13,6 +13,7 @@
 
 #include "gearrig/gearsys.h"
 #include "gearrig/sweep.h"
+#include "gearrig/sweep_out.h"
 
 #include <stdbool.h>
 #include <stdio.h>
@@ -31,15 +32,20 @@ typedef struct {
 } gr_sweep_job;
 
 typedef struct {
-    bool writer;      /* this rank wrote the outputs (rank 0 under MPI; always without) */
-    bool failed;      /* points failed: failed_msg says which (gr_sweep_out_failed) */
-    bool contracting; /* quasi-periodic points contract: contracting_msg */
-    char failed_msg[4096], contracting_msg[4096];
+    bool writer;     /* this rank wrote the outputs (rank 0 under MPI; always without) */
+    bool failed;     /* points failed: failed_msg says which (gr_sweep_out_failed) */
+    bool unresolved; /* points are unresolved (clearly contracting, no period found) */
+    char failed_msg[4096], unresolved_msg[4096];
 } gr_sweep_job_end;
 
 /* Runs the sweep of cfg (its y0 filled here) on m and writes its outputs. Returns GR_OK or
  * the error (gr_error_msg()); end is filled on GR_OK. m stays the caller's. */
 int gr_sweep_job_run(const gr_sweep_job *job, gr_gearsys_model *m, gr_sweep_cfg *cfg,
                      gr_sweep_job_end *end);
+
+/* The end of a sweep run otherwise (the SDOF model's, sdof_out.h): end from the run's status
+ * rc, in and s as gr_sweep_job_run fills it (the messages only when rc is GR_OK). */
+void gr_sweep_job_end_of(int rc, const gr_sweep_out_info *in, const gr_sweep *s,
+                         gr_sweep_job_end *end);
 
 #endif

@@ -7,6 +7,7 @@
 #include "gearrig/error.h"
 #include "gearrig/gearmap.h"
 #include "gearrig/map_out.h"
+#include "gearrig/sdof_out.h"
 #include "gearrig/sweep.h"
 
 #include <math.h>
@@ -38,8 +39,11 @@ static const cli_option map_opts[] = {
     RANGE("x-to", x_to, "--x-to B", "x range end (>= A)"),
     {.name = "x-steps", .kind = CLI_INT, .offset = O(x_steps), .min = 1, .max = 1e6,
      .label = "--x-steps N", .flags = CLI_REQUIRED, .help = "x values"},
-    {.name = "y", .kind = CLI_CHOICE, .offset = O(y), .choices = "static-error|backlash|damping",
-     .label = "--y P", .flags = CLI_REQUIRED, .help = "static-error (e, um), backlash (b / b_c), damping (zeta)"},
+    {.name = "y", .kind = CLI_CHOICE, .offset = O(y),
+     .choices = "static-error|backlash|damping|force-amp|stiff-amp", .label = "--y P",
+     .flags = CLI_REQUIRED,
+     .help = "static-error (e, um), backlash (b / b_c), damping (zeta);\n"
+             "an SDOF config: damping, force-amp (F_a), stiff-amp (k_a)"},
     RANGE("y-from", y_from, "--y-from A", "y range start"),
     RANGE("y-to", y_to, "--y-to B", "y range end (>= A)"),
     {.name = "y-steps", .kind = CLI_INT, .offset = O(y_steps), .min = 1, .max = 1e6,
@@ -124,9 +128,18 @@ map_main(int argc, char **argv)
                         .threads = (int)o.threads,
                         .csv = o.csv};
     size_t failed = 0;
-    char warning[1024];
-    if (gr_map_out_run(&c, o.plot, &failed, warning, sizeof warning) != GR_OK)
+    char warning[1024] = "";
+    gr_model_kind kind;
+    bool usage = false;
+    if (gr_model_kind_of(c.config, &kind) != GR_OK)
         return cli_fail();
+    if (kind == GR_MODEL_GEAR && o.y > (int)GR_GEARMAP_DAMPING)
+        return cli_usage_error("map", "--y force-amp and stiff-amp are the SDOF model's: '%s'",
+                               c.config);
+    if (kind == GR_MODEL_SDOF
+            ? gr_sdof_out_map(&c, o.plot, &failed, &usage) != GR_OK
+            : gr_map_out_run(&c, o.plot, &failed, warning, sizeof warning) != GR_OK)
+        return usage ? cli_usage_error("map", "%s", gr_error_msg()) : cli_fail();
     if (warning[0])
         cli_warn("%s", warning);
     if (failed) {

@@ -12,6 +12,7 @@
 #include "options.h"
 
 #include "gearrig/error.h"
+#include "gearrig/sdof_out.h"
 #include "gearrig/sweep_job.h"
 #include "gearrig/sweep_out.h"
 
@@ -44,7 +45,9 @@ static const cli_option sweep_opts[] = {
     {.name = "param", .kind = CLI_STRING, .offset = O(param), .label = "--param P",
      .flags = CLI_REQUIRED,
      .help = "speed (Omega = w_mesh / w_n), backlash (b / b_c),\n"
-             "damping (zeta), bearing-clearance (b_b / b_c); b_c = 10 um"},
+             "damping (zeta), bearing-clearance (b_b / b_c); b_c = 10 um;\n"
+             "for an SDOF config ([model] kind = sdof): omega, force-amp,\n"
+             "zeta, stiff-amp"},
     {.name = "from", .kind = CLI_REAL, .offset = O(from), .min = -HUGE_VAL, .max = HUGE_VAL,
      .label = "--from A --to B", .flags = CLI_REQUIRED,
      .help = "the range, A <= B (--direction down sweeps from B to A)"},
@@ -117,8 +120,10 @@ static const cli_command sweep_cmd = {
     .operands = "CONFIG",
     .about = "Bifurcation data of the dimensionless gear model (Eqs. 14-15): for each value of\n"
              "the parameter, the motion after a transient, sampled once per mesh period, its\n"
-             "class (period-n up to 16, quasi-periodic, chaotic) and, with --lyapunov, its\n"
-             "largest Lyapunov exponent per unit of dimensionless time and per mesh period.\n"
+             "class (period-n up to 16, quasi-periodic, chaotic; with --lyapunov a clearly\n"
+             "negative exponent is periodic or unresolved, never quasi-periodic) and, with\n"
+             "--lyapunov, its largest Lyapunov exponent per unit of dimensionless time and per\n"
+             "mesh period.\n"
              "Each point continues from its neighbour's final state, within its chain.\n",
 };
 
@@ -193,8 +198,8 @@ open_model(const options *o, const char *config, gr_gearsys_param which, const g
 
 /* What the run's end says on stderr, and the exit status: the outputs keep the failed
  * points; the status tells a script or CI that the sweep is incomplete (rank 0 alone
- * speaks under MPI). A torus has lambda_max = 0: a quasi-periodic point contracting beyond
- * the chaotic side's bar is flagged (sweep_out.h), its class kept as docs/sweeps.md gives. */
+ * speaks under MPI). Unresolved points (clearly contracting, no period found) are counted in
+ * a one-line note (sweep_out.h). */
 static int
 finish(const options *o, const gr_sweep_job_end *end, int rc)
 {
@@ -208,9 +213,36 @@ finish(const options *o, const gr_sweep_job_end *end, int rc)
         if (!o->allow_failed)
             status = CLI_EXIT_FAIL;
     }
-    if (status == CLI_EXIT_OK && end->contracting && end->writer)
-        cli_warn("%s", end->contracting_msg);
+    if (status == CLI_EXIT_OK && end->unresolved && end->writer)
+        cli_warn("%s", end->unresolved_msg);
     return status;
+}
+
+/* An SDOF config (sdof_out.h does the work): the same options, the SDOF words of --param. */
+static int
+sdof_sweep(const options *o, const char *config, gr_sweep_cfg *cfg)
+{
+    gr_sdof_sweep_opts so = {.config = config,
+                             .param = o->param,
+                             .omega = o->omega,
+                             .csv = o->csv,
+                             .points = o->points,
+                             .journal = o->journal,
+                             .json = o->json,
+                             .constant_torque = o->hold_torque,
+                             .progress = isatty(STDERR_FILENO) ? stderr : NULL,
+                             .out = stdout};
+    gr_sdof_model m;
+    gr_sweep s = {0};
+    gr_sweep_out_info in;
+    bool usage = false;
+    int rc = gr_sdof_out_sweep(&so, cfg, &m, &s, &in, &usage);
+    gr_sweep_job_end end;
+    if (!usage)
+        gr_sweep_job_end_of(rc, &in, &s, &end);
+    int st = usage ? cli_usage_error("sweep", "%s", gr_error_msg()) : finish(o, &end, rc);
+    gr_sweep_free(&s);
+    return st;
 }
 
 static int
@@ -226,9 +258,6 @@ sweep_main(int argc, char **argv)
     int optend, st = cli_opts_parse(&sweep_cmd, argc, argv, &o, &optend);
     if (st == CLI_OPTS_GO)
         st = check_options(&o, argc - optend);
-    gr_gearsys_param which;
-    if (st == CLI_OPTS_GO && gr_gearsys_param_parse(o.param, &which) != GR_OK)
-        st = cli_usage_error("sweep", "%s", gr_error_msg());
     if (st != CLI_OPTS_GO)
         return st;
     static const gr_sweep_dir directions[] = {GR_SWEEP_UP, GR_SWEEP_DOWN, GR_SWEEP_BOTH};
@@ -247,6 +276,14 @@ sweep_main(int argc, char **argv)
         .continue_from = o.from_transient ? GR_CONTINUE_TRANSIENT : GR_CONTINUE_SAMPLES,
     };
     const char *config = argv[optend];
+    gr_model_kind kind;
+    if (gr_model_kind_of(config, &kind) != GR_OK)
+        return cli_fail();
+    if (kind == GR_MODEL_SDOF)
+        return sdof_sweep(&o, config, &cfg);
+    gr_gearsys_param which;
+    if (gr_gearsys_param_parse(o.param, &which) != GR_OK)
+        return cli_usage_error("sweep", "%s", gr_error_msg());
     gr_gearsys_model m;
     if ((st = open_model(&o, config, which, &cfg, &m)) != CLI_OPTS_GO)
         return st;

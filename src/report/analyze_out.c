@@ -85,12 +85,15 @@ typedef struct {
     int pass, shaft;
 } at;
 
-/* A field's value: a number (NaN: null), a whole number, a text (NULL: null), a yes/no. */
+/* A field's value: a number (NaN: null), a whole number, a text (NULL: null), a yes/no, or
+ * n numbers. */
 typedef struct {
     double x;
     long i;
     const char *s;
     bool b;
+    const double *v;
+    size_t n;
 } val;
 
 typedef enum {
@@ -98,6 +101,7 @@ typedef enum {
     F_INT,
     F_STR,
     F_BOOL,
+    F_NUMS,   /* a JSON array of numbers (v, n) */
     F_OBJ,    /* a JSON object of the fields sub */
     F_INLINE, /* the fields sub in the same object */
     F_ARR,    /* a JSON array, one element (the fields sub) per item of `each` */
@@ -264,6 +268,42 @@ has_ridge(const at *a)
     return speed_at(a)->ridge;
 }
 
+/* The speed profile that drives the order spectrum or the TSA (analysis.h), null without:
+ * its source (the tachometer's revolutions or the ridge's frames) and the pinion's rpm at
+ * each time. */
+GET(pr_source, s, speed_source(an->profile_source))
+GET(pr_shaft, s, "pinion")
+GET(pr_at, s,
+    an->profile_source == GR_ORDERS_FROM_TACHO
+        ? "each whole revolution's middle time (its mean speed)"
+        : "each kept frame's middle time")
+GET(pr_points, i, (long)an->profile_n)
+static val
+pr_t(const at *a)
+{
+    return (val){.v = a->r->a->profile_t_s, .n = a->r->a->profile_n};
+}
+static val
+pr_rpm(const at *a)
+{
+    return (val){.v = a->r->a->profile_rpm, .n = a->r->a->profile_n};
+}
+
+static const field profile_fields[] = {
+    STR("source", pr_source),
+    STR("shaft", pr_shaft),
+    STR("at", pr_at),
+    INT("points", pr_points),
+    {.key = "t_s", .kind = F_NUMS, .get = pr_t},
+    {.key = "rpm", .kind = F_NUMS, .get = pr_rpm},
+};
+
+static bool
+has_profile(const at *a)
+{
+    return a->r->a->profile_t_s;
+}
+
 static const field speed_fields[] = {
     STR("source", sp_source),
     NUM("rpm_mean", sp_mean),
@@ -276,6 +316,7 @@ static const field speed_fields[] = {
     BOOL("orders_labelled", sp_labelled),
     STR("reason", sp_reason),
     {.key = "ridge", .kind = F_OBJ, SUB(ridge_fields), .present = has_ridge},
+    {.key = "profile", .kind = F_OBJ, SUB(profile_fields), .present = has_profile},
 };
 
 GET(dn_wavelet, s, gr_denoise_wavelet_name(r->cfg.dcfg.family))
@@ -569,6 +610,7 @@ scalar_json(gr_json *o, const field *e, const at *a)
     case F_INT: gr_json_add_int(o, e->key, v.i); break;
     case F_STR: gr_json_add_string(o, e->key, v.s); break;
     case F_BOOL: gr_json_add_bool(o, e->key, v.b); break;
+    case F_NUMS: gr_json_add_numbers(o, e->key, v.v, v.n); break;
     default: break;
     }
 }
@@ -760,6 +802,23 @@ ridge_text(FILE *f, const at *a)
 #undef R
 }
 
+/* The speed profile's line: its source, points, range of rpm and times. */
+static void
+profile_text(FILE *f, const at *a)
+{
+    val t = VAL(profile_fields, "t_s", a), rpm = VAL(profile_fields, "rpm", a);
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < rpm.n; i++) {
+        lo = fmin(lo, rpm.v[i]);
+        hi = fmax(hi, rpm.v[i]);
+    }
+    fprintf(f,
+            "speed profile (%s): %ld points, %.2f-%.2f rpm over %.4g-%.4g s (in --json: "
+            "speed.profile)\n\n",
+            VAL(profile_fields, "source", a).s, VAL(profile_fields, "points", a).i, lo, hi, t.v[0],
+            t.v[t.n - 1]);
+}
+
 /* The recording, analysis, mesh and speed lines. */
 static void
 head_text(FILE *f, const at *a)
@@ -789,6 +848,8 @@ gr_analyze_out_text(const gr_analyze_out *r, FILE *f)
     head_text(f, &a);
     if (has_ridge(&a))
         ridge_text(f, &a);
+    if (has_profile(&a)) /* its own range: with the ridge for the TSA alone, speed is not it */
+        profile_text(f, &a);
     for (a.c = 0; a.c < r->rec->nch; a.c++) {
         for (a.pass = 0; a.pass < (denoise_on(&a) ? 2 : 1); a.pass++)
             pass_text(f, &a);

@@ -83,13 +83,21 @@ gr_sweep_job_run(const gr_sweep_job *job, gr_gearsys_model *m, gr_sweep_cfg *cfg
         rc = gr_sweep_out_json(stdout, &in, &s);
     else if (rc == GR_OK && end->writer && !on_stdout) /* stdout holds a CSV alone */
         gr_sweep_out_table(stdout, &in, &s);
-    if (rc == GR_OK) {
-        end->failed = gr_sweep_out_failed(&in, &s, end->failed_msg, sizeof end->failed_msg);
-        end->contracting =
-            gr_sweep_out_contracting(&in, &s, end->contracting_msg, sizeof end->contracting_msg);
-    }
+    gr_sweep_job_end_of(rc, &in, &s, end);
     gr_sweep_free(&s);
     cfg->y0 = NULL; /* this call's own */
     cfg->progress_ctx = NULL;
     return rc;
+}
+
+void
+gr_sweep_job_end_of(int rc, const gr_sweep_out_info *in, const gr_sweep *s, gr_sweep_job_end *end)
+{
+    memset(end, 0, sizeof *end);
+    end->writer = gr_sweep_mpi_rank() == 0;
+    if (rc != GR_OK)
+        return;
+    end->failed = gr_sweep_out_failed(in, s, end->failed_msg, sizeof end->failed_msg);
+    end->unresolved =
+        gr_sweep_out_unresolved(in, s, end->unresolved_msg, sizeof end->unresolved_msg);
 }

@@ -104,6 +104,72 @@ user_for(const job *j, double param)
     return u;
 }
 
+/* The most the measured scatter may widen a state's same-point tolerance to: 1e-3 of the
+ * state's size, one pixel of a bifurcation diagram (docs/sweeps.md). Noise coarser than that
+ * resolves nothing. */
+#define GR_SCATTER_TOL_MAX 1e-3
+
+/* An unresolved point (a sink whose samples repeat at no period within the tolerance, see
+ * gr_poincare_classify): measure the integrator's scatter on its own orbit
+ * (gr_poincare_scatter, sample_periods more periods from its last sample) and re-test the
+ * period with state i's tolerance widened to max(tol_i, 4 sigma_i): a return distance is
+ * the difference of two samples' errors, each up to sigma_i, and the samples' errors are
+ * another realisation of the measured ones (another factor 2). Found where it was asked for
+ * (issue 15): the fixed 1e-5 of a small velocity component's size is below the noise it
+ * inherits from the large ones (OSG at Omega 3: 4 sigma = 2 tol on the five velocities).
+ * First on the point's own samples, then on the measuring run's samples at the point's own
+ * tolerances, which are the same orbit sample_periods periods further on (a sink still
+ * closing in, more sampled periods). The point stays unresolved when the scatter exceeds
+ * GR_SCATTER_TOL_MAX or no period fits either; residual_tol is then the later samples'
+ * distance in units of the widened tolerance. Depends on the point alone, so the result is
+ * the same on any thread. */
+static void
+resolve_point(const job *j, gr_sweep_point *pt)
+{
+    const gr_poincare *p = &pt->samples;
+    const size_t n = p->n, m = p->count;
+    if (m < 2)
+        return;
+    double *tol = malloc((2 * n + m * n) * sizeof *tol);
+    void *u = tol ? user_for(j, pt->param) : NULL;
+    if (!u) {
+        free(tol);
+        gr_error_clear();
+        return;
+    }
+    double *sigma = tol + n, *later = tol + 2 * n;
+    const double t = p->t_first + (double)(m - 1) * p->period;
+    int rc =
+        gr_poincare_scatter(j->sys, u, t, p->pts + (m - 1) * n, p->period, (long)m, sigma, later);
+    bool usable = rc == GR_OK;
+    if (usable) {
+        gr_poincare_tolerance(p, j->sys, &j->pc, tol);
+        for (size_t i = 0; i < n; i++) {
+            double w = 4.0 * sigma[i];
+            if (!(w <= GR_SCATTER_TOL_MAX * fmax(p->extent[i], p->peak[i])) && w > tol[i])
+                usable = false;
+            tol[i] = fmax(tol[i], w);
+        }
+    }
+    double res = NAN;
+    int q = usable ? gr_poincare_period_within(p, tol, GR_PERIOD_MAX_SINK, &res) : 0;
+    if (usable && q == 0) {
+        gr_poincare on = *p; /* the same orbit further on: its extent and peak are p's */
+        on.pts = later;
+        on.t_first = t + p->period;
+        q = gr_poincare_period_within(&on, tol, GR_PERIOD_MAX_SINK, &res);
+    }
+    if (q > 0) {
+        pt->cls.motion = GR_MOTION_PERIODIC;
+        pt->cls.period = q;
+    }
+    if (usable)
+        pt->cls.residual = res;
+    gr_error_clear();
+    free(u);
+    free(tol);
+}
+
 /* A point with all its work done: classify it (it needs its exponent), then hand it to
  * on_point. Classification depends on the point alone, so where it runs does not matter. */
 static void
@@ -115,6 +181,8 @@ finish_point(job *j, gr_sweep_point *pt)
         int rc = gr_poincare_classify(&pt->samples, j->sys, &j->pc, lam, se, &pt->cls);
         if (rc != GR_OK)
             fail_point(pt, rc);
+        else if (pt->cls.motion == GR_MOTION_UNRESOLVED)
+            resolve_point(j, pt);
     }
     if (j->cfg->on_point) {
 #pragma omp critical(gr_sweep_on_point)
@@ -600,40 +668,61 @@ unpack_point(const gr_system *sys, gr_sweep_point *pt, pack *p)
     return GR_OK;
 }
 
+/* Broadcast one point from owner to every rank; with_floquet adds the Floquet part, which a
+ * map row computes inside its own sweep. Every rank takes part in every broadcast, even one
+ * that cannot store the point (then *rc becomes GR_ENOMEM and the point is dropped). Returns
+ * 1 on every rank when the owner could not pack it. */
+static int
+bcast_point(const gr_system *sys, gr_sweep_point *pt, int owner, bool with_floquet, int *rc)
+{
+    const int rank = gr_sweep_mpi_rank();
+    pack p = {0};
+    unsigned long long len = 0;
+    int bad = 0;
+    if (rank == owner) {
+        bad = pack_point(sys, pt, &p) != GR_OK;
+        if (with_floquet && !bad)
+            bad = put(&p, &pt->has_floquet, sizeof pt->has_floquet) != GR_OK
+                  || put(&p, &pt->floquet, sizeof pt->floquet) != GR_OK
+                  || put(&p, &pt->sampled_period, sizeof pt->sampled_period) != GR_OK;
+        len = p.len;
+    }
+    MPI_Bcast(&bad, 1, MPI_INT, owner, MPI_COMM_WORLD);
+    if (bad) {
+        free(p.b);
+        return 1;
+    }
+    MPI_Bcast(&len, 1, MPI_UNSIGNED_LONG_LONG, owner, MPI_COMM_WORLD);
+    if (rank != owner && !(p.b = malloc(len ? len : 1)))
+        *rc = GR_ENOMEM;
+    unsigned char dummy = 0;
+    MPI_Bcast(p.b ? p.b : &dummy, p.b ? (int)len : 0, MPI_BYTE, owner, MPI_COMM_WORLD);
+    /* a receiving map rank without its row's layout (no y_end) has nowhere to put it */
+    if (rank != owner && p.b && *rc == GR_OK && pt->y_end) {
+        p.len = len;
+        *rc = unpack_point(sys, pt, &p);
+        if (with_floquet) {
+            get(&p, &pt->has_floquet, sizeof pt->has_floquet);
+            get(&p, &pt->floquet, sizeof pt->floquet);
+            get(&p, &pt->sampled_period, sizeof pt->sampled_period);
+        }
+    }
+    free(p.b);
+    return 0;
+}
+
 /* Broadcast each point from the rank that computed it, in point order. */
 static int
 share_points(gr_sweep *out, size_t chains, size_t steps, int ranks)
 {
-    const int rank = gr_sweep_mpi_rank();
     int rc = GR_OK;
     for (size_t k = 0; k < out->count; k++) {
         size_t d = k / steps, pos = k % steps, b = 0;
         while ((b + 1) * steps / chains <= pos)
             b++;
         int owner = (int)((d * chains + b) % (size_t)ranks);
-        pack p = {0};
-        unsigned long long len = 0;
-        int bad = 0;
-        if (rank == owner) {
-            bad = pack_point(out->sys, &out->pts[k], &p) != GR_OK;
-            len = p.len;
-        }
-        MPI_Bcast(&bad, 1, MPI_INT, owner, MPI_COMM_WORLD);
-        if (bad) {
-            free(p.b);
+        if (bcast_point(out->sys, &out->pts[k], owner, false, &rc))
             return gr_error(GR_ENOMEM, "out of memory packing sweep point %zu: '%s'", k, "MPI");
-        }
-        MPI_Bcast(&len, 1, MPI_UNSIGNED_LONG_LONG, owner, MPI_COMM_WORLD);
-        if (rank != owner && !(p.b = malloc(len ? len : 1)))
-            rc = GR_ENOMEM;
-        /* every rank takes part in every broadcast, even one that cannot store it */
-        unsigned char dummy = 0;
-        MPI_Bcast(p.b ? p.b : &dummy, p.b ? (int)len : 0, MPI_BYTE, owner, MPI_COMM_WORLD);
-        if (rank != owner && p.b && rc == GR_OK) {
-            p.len = len;
-            rc = unpack_point(out->sys, &out->pts[k], &p);
-        }
-        free(p.b);
     }
     return rc == GR_OK ? GR_OK
                        : gr_error(GR_ENOMEM, "out of memory receiving sweep points: '%s'", "MPI");
@@ -641,9 +730,8 @@ share_points(gr_sweep *out, size_t chains, size_t steps, int ranks)
 
 static int row_layout(const gr_system *sys, const gr_sweep_cfg *x, gr_sweep *r);
 
-/* A map's rows from the ranks that computed them (row j on rank j % ranks) to every rank:
- * each point as share_points sends it, and the Floquet part, which a map row computes
- * inside its own sweep. */
+/* A map's rows from the ranks that computed them (row j on rank j % ranks) to every rank,
+ * point by point with their Floquet parts. */
 static int
 share_rows(const gr_system *sys, const gr_sweep_map_cfg *cfg, gr_sweep_map *out, int ranks)
 {
@@ -661,36 +749,9 @@ share_rows(const gr_system *sys, const gr_sweep_map_cfg *cfg, gr_sweep_map *out,
         if (bad)
             return gr_error(GR_ENOMEM, "a map row could not be computed on rank %d: '%zu'", owner,
                             j);
-        for (size_t k = 0; k < r->count; k++) {
-            gr_sweep_point *pt = &r->pts[k];
-            pack p = {0};
-            unsigned long long len = 0;
-            if (rank == owner) {
-                bad = pack_point(sys, pt, &p) != GR_OK
-                      || put(&p, &pt->has_floquet, sizeof pt->has_floquet) != GR_OK
-                      || put(&p, &pt->floquet, sizeof pt->floquet) != GR_OK
-                      || put(&p, &pt->sampled_period, sizeof pt->sampled_period) != GR_OK;
-                len = p.len;
-            }
-            MPI_Bcast(&bad, 1, MPI_INT, owner, MPI_COMM_WORLD);
-            if (bad) {
-                free(p.b);
+        for (size_t k = 0; k < r->count; k++)
+            if (bcast_point(sys, &r->pts[k], owner, true, &rc))
                 return gr_error(GR_ENOMEM, "out of memory packing map row %zu: '%s'", j, "MPI");
-            }
-            MPI_Bcast(&len, 1, MPI_UNSIGNED_LONG_LONG, owner, MPI_COMM_WORLD);
-            if (rank != owner && !(p.b = malloc(len ? len : 1)))
-                rc = GR_ENOMEM;
-            unsigned char dummy = 0;
-            MPI_Bcast(p.b ? p.b : &dummy, p.b ? (int)len : 0, MPI_BYTE, owner, MPI_COMM_WORLD);
-            if (rank != owner && p.b && rc == GR_OK && pt->y_end) {
-                p.len = len;
-                rc = unpack_point(sys, pt, &p);
-                get(&p, &pt->has_floquet, sizeof pt->has_floquet);
-                get(&p, &pt->floquet, sizeof pt->floquet);
-                get(&p, &pt->sampled_period, sizeof pt->sampled_period);
-            }
-            free(p.b);
-        }
         if (rank != owner)
             for (size_t k = 0; k < r->count; k++)
                 r->failed += r->pts[k].status != GR_OK;
@@ -915,6 +976,12 @@ finish(gr_outfile *o, const char *path)
 int
 gr_sweep_write_csv(const gr_sweep *s, const char *path)
 {
+    return gr_sweep_write_csv_more(s, path, NULL);
+}
+
+int
+gr_sweep_write_csv_more(const gr_sweep *s, const char *path, const gr_sweep_csv_more *more)
+{
     gr_outfile *o = gr_outfile_open(path);
     if (!o)
         return GR_EIO;
@@ -925,8 +992,8 @@ gr_sweep_write_csv(const gr_sweep *s, const char *path)
             "%s,direction,class,period,lambda_max_per_%s,lambda_max_per_period,"
             "lambda_max_se_per_%s,settled,residual_tol,trend,nu_per_period,sampled_period,"
             "floquet_max_modulus,floquet_modulus_err,floquet_crossing,floquet_verdict,"
-            "floquet_period,forcing_period_%s,error\n",
-            pname, tu, tu, tu);
+            "floquet_period,forcing_period_%s,error%s\n",
+            pname, tu, tu, tu, more ? more->header : "");
     for (size_t k = 0; k < s->count; k++) {
         const gr_sweep_point *pt = &s->pts[k];
         put_double(f, pt->param);
@@ -966,6 +1033,8 @@ gr_sweep_write_csv(const gr_sweep *s, const char *path)
         fputc(',', f);
         if (pt->error)
             put_text(f, pt->error);
+        if (more)
+            more->row(f, pt, more->ctx);
         fputc('\n', f);
     }
     return finish(o, path);
@@ -1380,11 +1449,14 @@ journal_header(const gr_system *sys, const gr_sweep_cfg *cfg)
     if (strchr(tag, '\n') || strchr(tag, '#'))
         return NULL; /* the header is one line, and '#' starts its hash */
     linebuf b = {0};
+    /* sinks=scatter: a clearly contracting point is resolved through the measured scatter or
+     * unresolved (resolve_point); a journal of the rule before it, which wrote such points
+     * quasi-periodic, is refused at this field rather than resumed with the old classes. */
     lb_printf(&b,
               "%s n=%zu nout=%zu param=%s from=%.17g to=%.17g steps=%ld direction=%d "
               "chains=%ld continue=%d transient=%ld samples=%ld period_max=%d "
               "period_rtol=%.17g period_atol_factor=%.17g settle_ratio=%.17g "
-              "lambda_zero=%.17g nu_chaos=%.17g lyapunov=%d lyap_periods=%ld "
+              "lambda_zero=%.17g nu_chaos=%.17g sinks=scatter lyapunov=%d lyap_periods=%ld "
               "renorm=%ld d0=%.17g batches=%ld rtol=%.17g atol=%.17g y0=",
               JOURNAL_MAGIC, sys->n, sys->nout, sys->param_name ? sys->param_name : "", cfg->from,
               cfg->to, cfg->steps, (int)cfg->direction, cfg->chains ? cfg->chains : 1,
