@@ -125,8 +125,10 @@ static const cli_command sweep_cmd = {
         "                     [--csv FILE] [--points FILE] [--json] [--allow-failed]\n",
     .about = "Bifurcation data of the dimensionless gear model (Eqs. 14-15): for each value of\n"
              "the parameter, the motion after a transient, sampled once per mesh period, its\n"
-             "class (period-n up to 16, quasi-periodic, chaotic) and, with --lyapunov, its\n"
-             "largest Lyapunov exponent per unit of dimensionless time and per mesh period.\n"
+             "class (period-n up to 16, quasi-periodic, chaotic; with --lyapunov a clearly\n"
+             "negative exponent is periodic or unresolved, never quasi-periodic) and, with\n"
+             "--lyapunov, its largest Lyapunov exponent per unit of dimensionless time and per\n"
+             "mesh period.\n"
              "Each point continues from its neighbour's final state, within its chain.\n",
 };
 
@@ -208,8 +210,8 @@ open_model(const options *o, const char *config, gr_gearsys_param which, const g
 
 /* What the run's end says on stderr, and the exit status: the outputs keep the failed
  * points; the status tells a script or CI that the sweep is incomplete (rank 0 alone
- * speaks under MPI). A torus has lambda_max = 0: a quasi-periodic point contracting beyond
- * the chaotic side's bar is flagged (sweep_out.h), its class kept as docs/sweeps.md gives. */
+ * speaks under MPI). Unresolved points (clearly contracting, no period found) are counted in
+ * a one-line note (sweep_out.h). */
 static int
 finish(const options *o, const gr_sweep_out_info *in, const gr_sweep *s, int rc, bool writer)
 {
@@ -221,7 +223,7 @@ finish(const options *o, const gr_sweep_out_info *in, const gr_sweep *s, int rc,
         if (!o->allow_failed)
             status = CLI_EXIT_FAIL;
     }
-    if (status == CLI_EXIT_OK && gr_sweep_out_contracting(in, s, msg, sizeof msg) && writer)
+    if (status == CLI_EXIT_OK && gr_sweep_out_unresolved(in, s, msg, sizeof msg) && writer)
         cli_warn("%s", msg);
     return status;
 }
