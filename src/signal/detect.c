@@ -21,7 +21,8 @@
  * midpoint grid. Neighbouring Hann bins are correlated (complex correlation -2/3), so the n
  * neighbourhood bins count as n / 1.5 independent ones (the window's ENBW), which widens the
  * median's spread, and the M searched bins as M (more than they are: conservative). T is
- * found by bisection so that the bound equals alpha. The scalloping bound and the
+ * found by bisection so that the bound equals alpha (its steps mostly answered from a
+ * bracket that regula falsi finds first: the same T, fewer bounds). The scalloping bound and the
  * independence assumed for the M bins both err on the side of fewer false claims; the
  * measured rate is in tests/test_detect.c.
  */
