@@ -6,6 +6,8 @@
  *   period-4 up to 3.5441. Grid points are kept >= 0.05 away from those values, where the
  *   convergence (multiplier -> +-1) would need far longer transients.
  * - The same sweep with 1 and with 2 threads writes byte-identical CSV files.
+ * - On two threads, a thread running a chain runs nothing else until the chain ends (the
+ *   order of events, not times).
  * - The Floquet check (gr_sweep_cfg.floquet) on the same flow at r = 2.905-3.095 with a
  *   short transient: the samples alone misread points near r = 3, where the multiplier is
  *   near -1; with the check each point has May's period and the closed-form multiplier
@@ -27,6 +29,9 @@
 #include "gearrig/units.h"
 
 #include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* ---- the logistic-map flow ---- */
 
@@ -672,6 +677,92 @@ test_each_point_is_journalled_once_its_chain_has_passed_it(void **state)
     tu_rmdir(dir);
 }
 
+/* Who ran what, in order: a chain sets a point's parameter first (its transient), the
+ * point's sampling sets it again, on whichever thread takes it. */
+#define ORDER_POINTS 300
+typedef struct {
+    long seq;                         /* calls so far */
+    int calls[ORDER_POINTS];          /* per point */
+    long chain_seq[ORDER_POINTS];     /* the chain's call */
+    int chain_thread[ORDER_POINTS];   /* its thread */
+    long other_seq[2 * ORDER_POINTS]; /* every other call (samplings) */
+    int other_thread[2 * ORDER_POINTS];
+    long nother;
+    bool bad_index;
+} order_log;
+
+static order_log order;
+
+static int
+ordering_set(void *user, double value)
+{
+    long i = lround((value - 2.75) / (0.7 / (ORDER_POINTS - 1)));
+    int th = 0;
+#ifdef _OPENMP
+    th = omp_get_thread_num();
+#endif
+#pragma omp critical(order_log)
+    {
+        long s = order.seq++;
+        if (i < 0 || i >= ORDER_POINTS) {
+            order.bad_index = true;
+        } else if (order.calls[i]++ == 0) {
+            order.chain_seq[i] = s;
+            order.chain_thread[i] = th;
+        } else if (order.nother < 2 * ORDER_POINTS) {
+            order.other_seq[order.nother] = s;
+            order.other_thread[order.nother++] = th;
+        }
+    }
+    return logistic_set(user, value);
+}
+
+/* A thread that runs a chain runs nothing else until the chain ends: the chains are the
+ * sweep's critical path. 300 points in two chains on two threads hand on 300 samplings
+ * while both chains run; OpenMP tasks ran many of them inline on the chains' own threads
+ * once more than 64 per thread were queued (libgomp), which made the longer chain of the
+ * 400-point gear sweep later by the samplings it ran (issue 19). Checked on the order of
+ * events, not on times. */
+static void
+test_a_chain_thread_runs_nothing_else_until_its_chain_ends(void **state)
+{
+    (void)state;
+    gr_system sys = logistic_system();
+    sys.set_param = ordering_set;
+    logistic m = {.r = 1.0};
+    gr_sweep_cfg cfg = logistic_cfg();
+    cfg.to = 3.45;
+    cfg.steps = ORDER_POINTS;
+    cfg.chains = 2;
+    cfg.continue_from = GR_CONTINUE_TRANSIENT;
+    cfg.poincare.transient_periods = 4;
+    cfg.poincare.sample_periods = 32;
+    cfg.threads = 2;
+    cfg.mpi_off = true;
+    memset(&order, 0, sizeof order);
+    gr_sweep s;
+    assert_int_equal(gr_sweep_run(&sys, &m, &cfg, &s), GR_OK);
+    assert_int_equal(s.failed, 0);
+    gr_sweep_free(&s);
+    assert_false(order.bad_index);
+    /* every point set twice: its chain's transient, then its sampling */
+    for (int i = 0; i < ORDER_POINTS; i++)
+        assert_int_equal(order.calls[i], 2);
+    assert_int_equal(order.nother, ORDER_POINTS);
+    for (int c = 0; c < 2; c++) {
+        int lo = c * ORDER_POINTS / 2, hi = (c + 1) * ORDER_POINTS / 2 - 1;
+        int th = order.chain_thread[lo];
+        for (int i = lo; i <= hi; i++)
+            assert_int_equal(order.chain_thread[i], th); /* a chain stays on its thread */
+        int inside = 0;
+        for (long k = 0; k < order.nother; k++)
+            inside += order.other_thread[k] == th && order.other_seq[k] > order.chain_seq[lo]
+                      && order.other_seq[k] < order.chain_seq[hi];
+        if (inside)
+            fail_msg("chain %d's thread ran %d samplings while the chain ran", c, inside);
+    }
+}
+
 /* ---- MPI ---- */
 
 static void
@@ -989,6 +1080,7 @@ main(int argc, char **argv)
         cmocka_unit_test(test_a_journal_cut_inside_its_header_starts_afresh),
         cmocka_unit_test(test_a_journal_in_use_is_refused),
         cmocka_unit_test(test_each_point_is_journalled_once_its_chain_has_passed_it),
+        cmocka_unit_test(test_a_chain_thread_runs_nothing_else_until_its_chain_ends),
         cmocka_unit_test(test_mpi_ranks_compute_what_one_process_computes),
         cmocka_unit_test(
             test_duffing_sweeps_up_and_down_show_hysteresis_on_the_harmonic_balance_branches),

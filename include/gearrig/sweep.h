@@ -12,12 +12,13 @@
  * each chain of points sequential, so the threads share out (a) the chains: the upward and
  * the downward sweep, and `chains` contiguous blocks of the range per direction, each
  * started from y0 (a setting of the sweep, never derived from the thread count), (b) the
- * Lyapunov estimates, one task per point, started as soon as its chain has passed the
+ * Lyapunov estimates, one piece of work per point, ready as soon as its chain has passed the
  * point's transient, and (c) with continue_from = GR_CONTINUE_TRANSIENT, each point's
- * Poincare sampling, the chain then carrying only the transients. None of these tasks
- * feeds anything back into the chain. Every task works on its own
+ * Poincare sampling, the chain then carrying only the transients. A thread runs a chain
+ * alone until it ends; the others take the pieces the chains hand on, the dearest first.
+ * None of these pieces feeds anything back into the chain. Every piece works on its own
  * copy of the user struct and writes only its own point, and the classification runs after
- * all tasks, in order. So 1 or 16 threads compute the same numbers, bit for bit.
+ * all pieces, in order. So 1 or 16 threads compute the same numbers, bit for bit.
  *
  * A point whose integration fails is kept as GR_MOTION_FAILED with its message; its chain
  * goes on from the last good state. Outputs are CSV through gr_outfile (temp + rename).

@@ -1,12 +1,15 @@
-/* src/solve/sweep.c: the sweep engine (continuation chains and Lyapunov tasks, OpenMP).
+/* src/solve/sweep.c: the sweep engine (continuation chains and the work they hand on, on
+ * OpenMP's threads).
  *
- * One OpenMP task per chain walks its points in order: copy of the user struct, set the
- * parameter, transient and Poincare samples from the previous point's last state, then one
- * more task for that point's Lyapunov estimate (from the first sample, on its own copy of
- * the user struct). Tasks only write their own points; a point is classified by whichever
- * task finishes it (it needs its exponent), from its own data alone. Why this makes the
- * output independent of the thread count is argued in include/gearrig/sweep.h. A point the
- * caller resumes from an earlier run is taken as given and its y_end continues the chain.
+ * Each chain walks its points in order: copy of the user struct, set the parameter,
+ * transient and Poincare samples from the previous point's last state; what is left of a
+ * point (its Lyapunov estimate, from the first sample, and with GR_CONTINUE_TRANSIENT its
+ * sampling) is handed on to the work list, which the threads share out (the chains first,
+ * then that work, the dearest first). Each piece works on its own copy of the user struct
+ * and writes only its own point; a point is classified by whichever piece finishes it (it
+ * needs its exponent), from its own data alone. Why this makes the output independent of
+ * the thread count is argued in include/gearrig/sweep.h. A point the caller resumes from an
+ * earlier run is taken as given and its y_end continues the chain.
  */
 #include "gearrig/sweep.h"
 
@@ -18,6 +21,7 @@
 #include <fcntl.h>
 #include <inttypes.h>
 #include <math.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -32,6 +36,8 @@
 #include <mpi.h>
 #endif
 
+typedef struct worklist worklist;
+
 typedef struct {
     const gr_system *sys;
     const void *user;
@@ -40,6 +46,7 @@ typedef struct {
     gr_lyap_cfg lc;
     gr_sweep *out;
     size_t done, total;
+    worklist *wl; /* where the chains hand on their points' remaining work */
 } job;
 
 /* The team size asked for: `threads`, or OpenMP's default when 0 (1 without OpenMP). */
@@ -82,6 +89,96 @@ fail_point(gr_sweep_point *pt, int rc)
     pt->cls.motion = GR_MOTION_FAILED;
     free(pt->error);
     pt->error = strdup(gr_error_msg());
+}
+
+/* ---- the work list: the chains first, then the points' own work, the dearest first ----
+ *
+ * Every thread takes work from one list: a chain that has not started (in sweep order),
+ * else the dearest piece of work the chains have handed on (a point's sampling or its
+ * exponent), else it waits for one. A thread running a chain never runs anything else
+ * until the chain is done, so the chains (the sweep's critical path) go at full speed
+ * while the other threads do what they leave behind. OpenMP tasks did not: libgomp runs a
+ * new task at once, in the thread that makes it, when more than 64 per thread are queued,
+ * so a 400-point sweep's chains ran a share of their own sampling inline and the longest
+ * chain was late by that much (issue 19: 81 % efficiency on 2 threads). What runs where
+ * changes the order of the work, never its numbers: each piece writes only its own point,
+ * from its own inputs. */
+typedef enum { WORK_CHAIN, WORK_SAMPLE, WORK_LYAP } work_kind;
+
+typedef struct {
+    work_kind kind;
+    double cost;         /* the estimate: time to integrate [units of t] */
+    size_t first, count; /* WORK_CHAIN: out->pts[first .. first + count) */
+    gr_sweep_point *pt;  /* WORK_SAMPLE, WORK_LYAP */
+} work_item;
+
+struct worklist {
+    pthread_mutex_t mu;
+    pthread_cond_t more; /* signalled when work is added, or when the last piece is done */
+    work_item *chains;   /* this rank's, in sweep order */
+    size_t nchain, next_chain;
+    work_item *heap; /* handed-on work, a max-heap on cost; one piece per point at most */
+    size_t nheap;
+    int busy; /* threads running a piece, which may hand on more */
+};
+
+/* a before b in the heap: dearer, or as dear and earlier in the sweep */
+static bool
+work_before(const work_item *a, const work_item *b)
+{
+    if (a->cost != b->cost)
+        return a->cost > b->cost;
+    return a->pt < b->pt;
+}
+
+/* The time a point's remaining work integrates, its cost's estimate (only the order of the
+ * work depends on it): the gear model's steps are set by its natural frequencies more than
+ * by the forcing, so its cost grows with the time integrated (at Omega 0.5 a mesh period, 6
+ * times as long as at Omega 3, takes about 590 steps against 140). */
+static double
+work_cost(const job *j, work_kind kind, const gr_sweep_point *pt)
+{
+    double periods = kind == WORK_LYAP ? 2.0 * (double)j->lc.periods : (double)j->pc.sample_periods;
+    return periods * (pt->period > 0.0 ? pt->period : 1.0);
+}
+
+/* Hand on a point's remaining work (never fails: the heap holds one piece per point). */
+static void
+work_hand_on(job *j, work_kind kind, gr_sweep_point *pt)
+{
+    worklist *wl = j->wl;
+    work_item w = {.kind = kind, .cost = work_cost(j, kind, pt), .pt = pt};
+    pthread_mutex_lock(&wl->mu);
+    size_t i = wl->nheap++;
+    while (i > 0 && work_before(&w, &wl->heap[(i - 1) / 2])) {
+        wl->heap[i] = wl->heap[(i - 1) / 2];
+        i = (i - 1) / 2;
+    }
+    wl->heap[i] = w;
+    pthread_cond_signal(&wl->more);
+    pthread_mutex_unlock(&wl->mu);
+}
+
+/* The dearest handed-on piece (the list not empty; mu held). */
+static work_item
+work_take(worklist *wl)
+{
+    work_item top = wl->heap[0], last = wl->heap[--wl->nheap];
+    size_t i = 0;
+    for (;;) {
+        size_t c = 2 * i + 1;
+        if (c >= wl->nheap)
+            break;
+        if (c + 1 < wl->nheap && work_before(&wl->heap[c + 1], &wl->heap[c]))
+            c++;
+        if (!work_before(&wl->heap[c], &last))
+            break;
+        wl->heap[i] = wl->heap[c];
+        i = c;
+    }
+    if (wl->nheap)
+        wl->heap[i] = last;
+    return top;
 }
 
 /* A fresh copy of the user struct with the point's parameter set (NULL: failed, with a
@@ -211,8 +308,7 @@ sample_point(job *j, gr_sweep_point *pt)
         finish_point(j, pt);
     } else if (j->cfg->lyapunov) {
         chain_passed(j, pt); /* now with its samples */
-#pragma omp task default(none) firstprivate(j, pt)
-        run_lyapunov(j, pt);
+        work_hand_on(j, WORK_LYAP, pt);
     } else {
         finish_point(j, pt);
     }
@@ -249,11 +345,9 @@ run_chain(job *j, size_t first, size_t count)
             pt->status = GR_OK;
             memcpy(y, pt->y_end, n * sizeof *y);
             if (split && pt->samples.count == 0) {
-#pragma omp task default(none) firstprivate(j, pt)
-                sample_point(j, pt);
+                work_hand_on(j, WORK_SAMPLE, pt);
             } else if (j->cfg->lyapunov) {
-#pragma omp task default(none) firstprivate(j, pt)
-                run_lyapunov(j, pt);
+                work_hand_on(j, WORK_LYAP, pt);
             } else {
                 finish_point(j, pt);
             }
@@ -292,16 +386,84 @@ run_chain(job *j, size_t first, size_t count)
         if (split || j->cfg->lyapunov)
             chain_passed(j, pt);
         if (split) {
-#pragma omp task default(none) firstprivate(j, pt)
-            sample_point(j, pt);
+            work_hand_on(j, WORK_SAMPLE, pt);
         } else if (j->cfg->lyapunov) {
-#pragma omp task default(none) firstprivate(j, pt)
-            run_lyapunov(j, pt);
+            work_hand_on(j, WORK_LYAP, pt);
         } else {
             finish_point(j, pt);
         }
     }
     free(y);
+}
+
+/* One thread's share of the work list: pieces until none is left and none is running (a
+ * running piece may hand on more). */
+static void
+work_loop(job *j)
+{
+    worklist *wl = j->wl;
+    pthread_mutex_lock(&wl->mu);
+    for (;;) {
+        work_item w;
+        if (wl->next_chain < wl->nchain) {
+            w = wl->chains[wl->next_chain++];
+        } else if (wl->nheap) {
+            w = work_take(wl);
+        } else if (wl->busy == 0) {
+            break;
+        } else {
+            pthread_cond_wait(&wl->more, &wl->mu);
+            continue;
+        }
+        wl->busy++;
+        pthread_mutex_unlock(&wl->mu);
+        switch (w.kind) {
+        case WORK_CHAIN: run_chain(j, w.first, w.count); break;
+        case WORK_SAMPLE: sample_point(j, w.pt); break;
+        case WORK_LYAP: run_lyapunov(j, w.pt); break;
+        }
+        pthread_mutex_lock(&wl->mu);
+        if (--wl->busy == 0 && wl->next_chain == wl->nchain && wl->nheap == 0)
+            pthread_cond_broadcast(&wl->more); /* all done: wake the waiting threads */
+    }
+    pthread_mutex_unlock(&wl->mu);
+}
+
+/* The work list of this rank's chains (those c with c % ranks == rank), in sweep order.
+ * They are not costed: that would set each point's parameter before its chain comes to it,
+ * and a system may count on set_param being called in chain order (the journal test does). */
+static int
+work_plan(job *j, worklist *wl, size_t chains, size_t steps, size_t nchain, int rank, int ranks)
+{
+    memset(wl, 0, sizeof *wl);
+    wl->chains = malloc(nchain * sizeof *wl->chains);
+    wl->heap = malloc(j->out->count * sizeof *wl->heap);
+    if (!wl->chains || !wl->heap) {
+        free(wl->chains);
+        free(wl->heap);
+        return gr_error(GR_ENOMEM, "out of memory for the work of %zu chains: '%s'", nchain,
+                        "sweep");
+    }
+    for (size_t c = 0; c < nchain; c++) {
+        if ((int)(c % (size_t)ranks) != rank)
+            continue;
+        size_t d = c / chains, b = c % chains;
+        size_t lo = b * steps / chains, hi = (b + 1) * steps / chains;
+        wl->chains[wl->nchain++] =
+            (work_item){.kind = WORK_CHAIN, .first = d * steps + lo, .count = hi - lo};
+    }
+    pthread_mutex_init(&wl->mu, NULL);
+    pthread_cond_init(&wl->more, NULL);
+    return GR_OK;
+}
+
+static void
+work_done(worklist *wl)
+{
+    pthread_cond_destroy(&wl->more);
+    pthread_mutex_destroy(&wl->mu);
+    free(wl->chains);
+    free(wl->heap);
 }
 
 /* ---- the Floquet check (gr_sweep_cfg.floquet) ---- */
@@ -810,26 +972,23 @@ gr_sweep_run(const gr_system *sys, const void *user, const gr_sweep_cfg *cfg, gr
     for (size_t c = 0; c < nchain; c++)
         if ((int)(c % (size_t)ranks) == rank)
             j.total += ((c % chains) + 1) * steps / chains - (c % chains) * steps / chains;
+    worklist wl;
+    if ((rc = work_plan(&j, &wl, chains, steps, nchain, rank, ranks)) != GR_OK) {
+        gr_sweep_free(out);
+        return rc;
+    }
+    j.wl = &wl;
     long team = 1;
-#pragma omp parallel num_threads(team_size(cfg->threads)) default(none) shared(j, team)            \
-    firstprivate(nchain, chains, steps, rank, ranks)
+#pragma omp parallel num_threads(team_size(cfg->threads)) default(none) shared(j, team)
     {
-#pragma omp single
-        {
 #ifdef _OPENMP
+        if (omp_get_thread_num() == 0)
             team = omp_get_num_threads();
 #endif
-            for (size_t c = 0; c < nchain; c++) {
-                if ((int)(c % (size_t)ranks) != rank)
-                    continue;
-                size_t d = c / chains, b = c % chains;
-                size_t lo = b * steps / chains, hi = (b + 1) * steps / chains;
-                size_t first = d * steps + lo, count = hi - lo;
-#pragma omp task default(none) firstprivate(first, count) shared(j)
-                run_chain(&j, first, count);
-            }
-        }
+        work_loop(&j);
     }
+    work_done(&wl);
+    j.wl = NULL;
     out->threads_used = team;
     if (ranks > 1) {
         rc = share_points(out, chains, steps, ranks);
