@@ -123,8 +123,8 @@ friction_forces_of(const gr_dyn_params *p, double s, double force_n, bool fricti
             continue;
         double fj_load = st.pair[j].share * force_n; /* signed like F */
         gr_contact c;
-        if (gr_kinematics_contact_at(&p->geom, &p->op, &p->material, st.pair[j].u_m, fabs(fj_load),
-                                     &c)
+        if (gr_kinematics_contact_at_no_radii(&p->geom, &p->op, &p->material, st.pair[j].u_m,
+                                              fabs(fj_load), &c)
             != GR_OK)
             continue;
         double mu = gr_friction_mu(p->friction_model, &p->friction, &c); /* lambda |mu| */
@@ -372,7 +372,8 @@ int
 gr_dynamics_roots(double t, const double *y, double *g, void *params)
 {
     const gr_dyn_params *p = params;
-    double sa = sin(p->alpha_w_rad), ca = cos(p->alpha_w_rad);
+    double sa, ca;
+    pressure_angle_sincos(p->alpha_w_rad, &sa, &ca); /* the same values, once per step */
     double e = gr_dynamics_error(p, t, NULL);
     double delta = (y[GR_XP] - y[GR_XG]) * sa - (y[GR_YP] - y[GR_YG]) * ca + y[GR_Q] - e;
     bool mesh = p->b_mesh_m > 0.0, bearing = p->b_bearing_m > 0.0;
@@ -424,6 +425,12 @@ gr_dynamics_switch_fractions(const gr_dyn_params *p, double *s, size_t max)
             s[out++] = cand[i];
     }
     return out;
+}
+
+bool
+gr_dynamics_jumps_at_pitch_point(const gr_dyn_params *p)
+{
+    return p->friction_on && p->k_const_N_per_m <= 0.0 && p->friction_model != GR_FRICTION_EHL;
 }
 
 static long
