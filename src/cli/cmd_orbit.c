@@ -33,6 +33,7 @@ typedef struct {
 /* clang-format off */
 static const cli_option orbit_opts[] = {
     {.name = "param", .kind = CLI_STRING, .offset = O(param), .label = "--param P",
+     .choices = "speed|backlash|damping|bearing-clearance",
      .flags = CLI_REQUIRED,
      .help = "speed, backlash, damping, bearing-clearance (as sweep's); for an\n"
              "SDOF config: omega, force-amp, zeta, stiff-amp"},

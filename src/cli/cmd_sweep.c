@@ -43,6 +43,7 @@ typedef struct {
 /* clang-format off */
 static const cli_option sweep_opts[] = {
     {.name = "param", .kind = CLI_STRING, .offset = O(param), .label = "--param P",
+     .choices = "speed|backlash|damping|bearing-clearance",
      .flags = CLI_REQUIRED,
      .help = "speed (Omega = w_mesh / w_n), backlash (b / b_c),\n"
              "damping (zeta), bearing-clearance (b_b / b_c); b_c = 10 um;\n"

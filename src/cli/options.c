@@ -193,7 +193,7 @@ synopsis_word(const cli_option *o, char *buf, size_t cap)
         snprintf(buf, cap, "--%s", o->name);
     else if (o->short_name && strchr(label, ' '))
         snprintf(buf, cap, "-%c%s", o->short_name, strrchr(label, ' '));
-    else if (o->kind == CLI_CHOICE)
+    else if (o->choices) /* a choice, or a text whose words the command checks itself */
         snprintf(buf, cap, "--%s %s", o->name, o->choices);
     else if (strchr(label, ' '))
         snprintf(buf, cap, "%s", label);

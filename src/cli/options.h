@@ -47,7 +47,7 @@ typedef struct {
     size_t offset;       /* of the field in the command's options struct */
     double min, max;     /* CLI_INT, CLI_REAL: inclusive range unless flagged open;
                           * -HUGE_VAL/HUGE_VAL for none */
-    const char *choices; /* CLI_CHOICE: "a|b|c" */
+    const char *choices; /* CLI_CHOICE: "a|b|c"; CLI_STRING: the words the synopsis shows */
     const char *label;   /* help: the option column ("--orders K"); NULL: "--name" */
     const char *help;    /* help text; '\n' starts a continuation line */
     unsigned flags;
