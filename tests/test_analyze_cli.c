@@ -865,6 +865,7 @@ test_the_ridge_speed_profile_is_written_in_json(void **state)
     size_t n = gr_json_size(ts);
     assert_int_equal(gr_json_size(rpm), n);
     assert_int_equal(num(pr, "points"), (double)n);
+    assert_int_equal(num(pr, "every"), 1); /* under 2048 points: all of them */
     assert_int_equal(num(gr_json_get(sp, "ridge"), "frames_used"), (double)n);
     assert_true(n > 100);
     double worst = 0, prev = -1;

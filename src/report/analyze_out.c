@@ -184,9 +184,11 @@ ridge_json(gr_json *sj, const gr_speed_info *sp)
     gr_json_add_string(o, "ends", "straight line at the profile's end slope");
 }
 
+#define PROFILE_JSON_MAX 2048
+
 /* The speed profile that drives the order spectrum or the TSA (analysis.h), null without:
  * its source (the tachometer's revolutions or the ridge's frames) and the pinion's rpm at
- * each time. */
+ * each time (every `every`-th of them). */
 static void
 profile_json(gr_json *sj, const gr_analysis_result *a)
 {
@@ -201,9 +203,16 @@ profile_json(gr_json *sj, const gr_analysis_result *a)
                        a->profile_source == GR_ORDERS_FROM_TACHO
                            ? "each whole revolution's middle time (its mean speed)"
                            : "each kept frame's middle time");
-    gr_json_add_int(o, "points", (long)a->profile_n);
-    gr_json_add_numbers(o, "t_s", a->profile_t_s, a->profile_n);
-    gr_json_add_numbers(o, "rpm", a->profile_rpm, a->profile_n);
+    /* At most PROFILE_JSON_MAX points, every step-th: a document of a whole profile grows
+     * with the recording (an hour's tachometer, 45000 revolutions, made it 12 MB more). */
+    size_t step = (a->profile_n + PROFILE_JSON_MAX - 1) / PROFILE_JSON_MAX;
+    gr_json_add_int(o, "points", (long)((a->profile_n + step - 1) / step));
+    gr_json_add_int(o, "every", (long)step);
+    gr_json *ts = gr_json_add_array(o, "t_s"), *rpm = gr_json_add_array(o, "rpm");
+    for (size_t i = 0; i < a->profile_n; i += step) {
+        gr_json_add_number(ts, NULL, a->profile_t_s[i]);
+        gr_json_add_number(rpm, NULL, a->profile_rpm[i]);
+    }
 }
 
 /* The recording, the analysis parameters and the speed: the document's first keys. */
