@@ -86,14 +86,14 @@ typedef struct {
 } at;
 
 /* A field's value: a number (NaN: null), a whole number, a text (NULL: null), a yes/no, or
- * n numbers. */
+ * n numbers (in JSON every step-th of them when step > 1). */
 typedef struct {
     double x;
     long i;
     const char *s;
     bool b;
     const double *v;
-    size_t n;
+    size_t n, step;
 } val;
 
 typedef enum {
@@ -270,23 +270,34 @@ has_ridge(const at *a)
 
 /* The speed profile that drives the order spectrum or the TSA (analysis.h), null without:
  * its source (the tachometer's revolutions or the ridge's frames) and the pinion's rpm at
- * each time. */
+ * each time, in JSON at most PROFILE_JSON_MAX of them (every `every`-th): a document of a
+ * whole profile grows with the recording (an hour's tachometer, 45000 revolutions, made
+ * it 12 MB more). */
+#define PROFILE_JSON_MAX 2048
+static size_t
+pr_step(const gr_analysis_result *an)
+{
+    return (an->profile_n + PROFILE_JSON_MAX - 1) / PROFILE_JSON_MAX;
+}
 GET(pr_source, s, speed_source(an->profile_source))
 GET(pr_shaft, s, "pinion")
 GET(pr_at, s,
     an->profile_source == GR_ORDERS_FROM_TACHO
         ? "each whole revolution's middle time (its mean speed)"
         : "each kept frame's middle time")
-GET(pr_points, i, (long)an->profile_n)
+GET(pr_points, i, (long)((an->profile_n + pr_step(an) - 1) / pr_step(an)))
+GET(pr_every, i, (long)pr_step(an))
 static val
 pr_t(const at *a)
 {
-    return (val){.v = a->r->a->profile_t_s, .n = a->r->a->profile_n};
+    const gr_analysis_result *an = a->r->a;
+    return (val){.v = an->profile_t_s, .n = an->profile_n, .step = pr_step(an)};
 }
 static val
 pr_rpm(const at *a)
 {
-    return (val){.v = a->r->a->profile_rpm, .n = a->r->a->profile_n};
+    const gr_analysis_result *an = a->r->a;
+    return (val){.v = an->profile_rpm, .n = an->profile_n, .step = pr_step(an)};
 }
 
 static const field profile_fields[] = {
@@ -294,6 +305,7 @@ static const field profile_fields[] = {
     STR("shaft", pr_shaft),
     STR("at", pr_at),
     INT("points", pr_points),
+    INT("every", pr_every),
     {.key = "t_s", .kind = F_NUMS, .get = pr_t},
     {.key = "rpm", .kind = F_NUMS, .get = pr_rpm},
 };
@@ -610,7 +622,14 @@ scalar_json(gr_json *o, const field *e, const at *a)
     case F_INT: gr_json_add_int(o, e->key, v.i); break;
     case F_STR: gr_json_add_string(o, e->key, v.s); break;
     case F_BOOL: gr_json_add_bool(o, e->key, v.b); break;
-    case F_NUMS: gr_json_add_numbers(o, e->key, v.v, v.n); break;
+    case F_NUMS:
+        if (v.step > 1) {
+            gr_json *arr = gr_json_add_array(o, e->key);
+            for (size_t i = 0; i < v.n; i += v.step)
+                gr_json_add_number(arr, NULL, v.v[i]);
+        } else
+            gr_json_add_numbers(o, e->key, v.v, v.n);
+        break;
     default: break;
     }
 }
@@ -813,10 +832,9 @@ profile_text(FILE *f, const at *a)
         hi = fmax(hi, rpm.v[i]);
     }
     fprintf(f,
-            "speed profile (%s): %ld points, %.2f-%.2f rpm over %.4g-%.4g s (in --json: "
+            "speed profile (%s): %zu points, %.2f-%.2f rpm over %.4g-%.4g s (in --json: "
             "speed.profile)\n\n",
-            VAL(profile_fields, "source", a).s, VAL(profile_fields, "points", a).i, lo, hi, t.v[0],
-            t.v[t.n - 1]);
+            VAL(profile_fields, "source", a).s, t.n, lo, hi, t.v[0], t.v[t.n - 1]);
 }
 
 /* The recording, analysis, mesh and speed lines. */
