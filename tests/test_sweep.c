@@ -6,6 +6,8 @@
  *   period-4 up to 3.5441. Grid points are kept >= 0.05 away from those values, where the
  *   convergence (multiplier -> +-1) would need far longer transients.
  * - The same sweep with 1 and with 2 threads writes byte-identical CSV files.
+ * - On two threads, a thread running a chain runs nothing else until the chain ends (the
+ *   order of events, not times).
  * - The Floquet check (gr_sweep_cfg.floquet) on the same flow at r = 2.905-3.095 with a
  *   short transient: the samples alone misread points near r = 3, where the multiplier is
  *   near -1; with the check each point has May's period and the closed-form multiplier
@@ -27,6 +29,9 @@
 #include "gearrig/units.h"
 
 #include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* ---- the logistic-map flow ---- */
 
@@ -672,6 +677,92 @@ test_each_point_is_journalled_once_its_chain_has_passed_it(void **state)
     tu_rmdir(dir);
 }
 
+/* Who ran what, in order: a chain sets a point's parameter first (its transient), the
+ * point's sampling sets it again, on whichever thread takes it. */
+#define ORDER_POINTS 300
+typedef struct {
+    long seq;                         /* calls so far */
+    int calls[ORDER_POINTS];          /* per point */
+    long chain_seq[ORDER_POINTS];     /* the chain's call */
+    int chain_thread[ORDER_POINTS];   /* its thread */
+    long other_seq[2 * ORDER_POINTS]; /* every other call (samplings) */
+    int other_thread[2 * ORDER_POINTS];
+    long nother;
+    bool bad_index;
+} order_log;
+
+static order_log order;
+
+static int
+ordering_set(void *user, double value)
+{
+    long i = lround((value - 2.75) / (0.7 / (ORDER_POINTS - 1)));
+    int th = 0;
+#ifdef _OPENMP
+    th = omp_get_thread_num();
+#endif
+#pragma omp critical(order_log)
+    {
+        long s = order.seq++;
+        if (i < 0 || i >= ORDER_POINTS) {
+            order.bad_index = true;
+        } else if (order.calls[i]++ == 0) {
+            order.chain_seq[i] = s;
+            order.chain_thread[i] = th;
+        } else if (order.nother < 2 * ORDER_POINTS) {
+            order.other_seq[order.nother] = s;
+            order.other_thread[order.nother++] = th;
+        }
+    }
+    return logistic_set(user, value);
+}
+
+/* A thread that runs a chain runs nothing else until the chain ends: the chains are the
+ * sweep's critical path. 300 points in two chains on two threads hand on 300 samplings
+ * while both chains run; OpenMP tasks ran many of them inline on the chains' own threads
+ * once more than 64 per thread were queued (libgomp), which made the longer chain of the
+ * 400-point gear sweep later by the samplings it ran (issue 19). Checked on the order of
+ * events, not on times. */
+static void
+test_a_chain_thread_runs_nothing_else_until_its_chain_ends(void **state)
+{
+    (void)state;
+    gr_system sys = logistic_system();
+    sys.set_param = ordering_set;
+    logistic m = {.r = 1.0};
+    gr_sweep_cfg cfg = logistic_cfg();
+    cfg.to = 3.45;
+    cfg.steps = ORDER_POINTS;
+    cfg.chains = 2;
+    cfg.continue_from = GR_CONTINUE_TRANSIENT;
+    cfg.poincare.transient_periods = 4;
+    cfg.poincare.sample_periods = 32;
+    cfg.threads = 2;
+    cfg.mpi_off = true;
+    memset(&order, 0, sizeof order);
+    gr_sweep s;
+    assert_int_equal(gr_sweep_run(&sys, &m, &cfg, &s), GR_OK);
+    assert_int_equal(s.failed, 0);
+    gr_sweep_free(&s);
+    assert_false(order.bad_index);
+    /* every point set twice: its chain's transient, then its sampling */
+    for (int i = 0; i < ORDER_POINTS; i++)
+        assert_int_equal(order.calls[i], 2);
+    assert_int_equal(order.nother, ORDER_POINTS);
+    for (int c = 0; c < 2; c++) {
+        int lo = c * ORDER_POINTS / 2, hi = (c + 1) * ORDER_POINTS / 2 - 1;
+        int th = order.chain_thread[lo];
+        for (int i = lo; i <= hi; i++)
+            assert_int_equal(order.chain_thread[i], th); /* a chain stays on its thread */
+        int inside = 0;
+        for (long k = 0; k < order.nother; k++)
+            inside += order.other_thread[k] == th && order.other_seq[k] > order.chain_seq[lo]
+                      && order.other_seq[k] < order.chain_seq[hi];
+        if (inside)
+            fail_msg("chain %d's thread ran %d samplings while the chain ran", c, inside);
+    }
+}
+
 /* ---- MPI ---- */
 
 static void
@@ -816,6 +907,90 @@ test_duffing_sweeps_up_and_down_show_hysteresis_on_the_harmonic_balance_branches
     assert_int_equal(down->cls.period, 1);
     tu_assert_near(a_up, large, 0.05 * large);
     tu_assert_near(a_down, small, 0.05 * small);
+    gr_sweep_free(&s);
+}
+
+/* ---- a two-frequency torus: the weakly forced van der Pol oscillator ---- */
+
+typedef struct {
+    double mu, force, big_w;
+} vdpol;
+
+static int
+vdpol_rhs(double t, const double *y, double *f, void *user)
+{
+    const vdpol *v = user;
+    f[0] = y[1];
+    f[1] = v->mu * (1.0 - y[0] * y[0]) * y[1] - y[0] + v->force * cos(v->big_w * t);
+    return 0;
+}
+
+static double
+vdpol_period(const void *user)
+{
+    return 2.0 * GR_PI / ((const vdpol *)user)->big_w;
+}
+
+static int
+vdpol_set(void *user, double value)
+{
+    if (!(value > 0.0))
+        return gr_error(GR_EINVAL, "forcing frequency must be positive: '%g'", value);
+    ((vdpol *)user)->big_w = value;
+    return GR_OK;
+}
+
+static void
+test_a_forced_van_der_pol_torus_stays_quasi_periodic_with_its_exponent(void **state)
+{
+    (void)state;
+    /* x'' - mu (1 - x^2) x' + x = F cos(W t), mu 0.2, F 0.02, W = (1 + sqrt 5) / 2. The free
+     * limit cycle (amplitude 2, frequency 1 - mu^2 / 16 = 0.9975) attracts at about mu per
+     * unit time; the forced response F / (W^2 - 1) = 0.012 is too weak to lock it: the
+     * 1:1 tongue is ~F / 2 = 0.01 wide about W = 1, and the tongues near the golden ratio
+     * (p:q of high order) narrow as F^q. So the motion is a two-frequency torus: its
+     * section a closed curve of radius ~2, its largest exponent 0 (the free phase is
+     * neutral). The rotation number per period, 0.9975 / 1.618 = 0.6165, returns nowhere
+     * within 64 periods closer than 1 % of a turn (p = 60: 0.6165 * 60 = 36.989; p = 13:
+     * 8.014), 0.13 on a curve of radius 2, 10^4 times the same-point tolerance (1e-5 of 2).
+     * The exponent's estimate over 400 periods must lie within max(0.01, 3 se) of 0,
+     * and the class stay quasi-periodic (the sink rule must not touch it). */
+    vdpol v = {.mu = 0.2, .force = 0.02, .big_w = 1.0};
+    gr_system sys = {.n = 2,
+                     .rhs = vdpol_rhs,
+                     .period_of = vdpol_period,
+                     .set_param = vdpol_set,
+                     .user_size = sizeof v,
+                     .param_name = "W",
+                     .ode = {.method = GR_ODE_ADAMS, .rtol = 1e-9, .atol = 1e-10}};
+    const double y0[2] = {2.0, 0.0};
+    const double golden = 0.5 * (1.0 + sqrt(5.0));
+    gr_sweep_cfg cfg = {.from = golden,
+                        .to = golden,
+                        .steps = 1,
+                        .direction = GR_SWEEP_UP,
+                        .poincare = {.transient_periods = 100, .sample_periods = 128},
+                        .lyapunov = true,
+                        .lyap = {.periods = 400},
+                        .threads = 1,
+                        .y0 = y0};
+    gr_sweep s;
+    assert_int_equal(gr_sweep_run(&sys, &v, &cfg, &s), GR_OK);
+    assert_int_equal(s.failed, 0);
+    const gr_sweep_point *pt = &s.pts[0];
+    assert_true(pt->has_lyap);
+    double bar = fmax(0.01, 3.0 * pt->lyap.se_per_period);
+    print_message("van der Pol torus: lambda %.4g +- %.2g per period, %s\n", pt->lyap.per_period,
+                  pt->lyap.se_per_period, gr_poincare_motion_name(pt->cls.motion));
+    assert_true(fabs(pt->lyap.per_period) <= bar);
+    assert_int_equal(pt->cls.motion, GR_MOTION_QUASIPERIODIC);
+    /* the section is the limit cycle's closed curve: its x spans about +-2 */
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < pt->samples.count; k++) {
+        lo = fmin(lo, pt->samples.pts[2 * k]);
+        hi = fmax(hi, pt->samples.pts[2 * k]);
+    }
+    assert_true(lo < -1.8 && hi > 1.8);
     gr_sweep_free(&s);
 }
 
@@ -989,9 +1164,11 @@ main(int argc, char **argv)
         cmocka_unit_test(test_a_journal_cut_inside_its_header_starts_afresh),
         cmocka_unit_test(test_a_journal_in_use_is_refused),
         cmocka_unit_test(test_each_point_is_journalled_once_its_chain_has_passed_it),
+        cmocka_unit_test(test_a_chain_thread_runs_nothing_else_until_its_chain_ends),
         cmocka_unit_test(test_mpi_ranks_compute_what_one_process_computes),
         cmocka_unit_test(
             test_duffing_sweeps_up_and_down_show_hysteresis_on_the_harmonic_balance_branches),
+        cmocka_unit_test(test_a_forced_van_der_pol_torus_stays_quasi_periodic_with_its_exponent),
         cmocka_unit_test(test_bad_sweeps_are_refused_and_bad_points_recorded),
         cmocka_unit_test(test_floquet_check_classifies_a_slow_period_doubling_whatever_the_range),
     };

@@ -32,9 +32,12 @@ typedef struct {
  * field a line of its own. */
 /* clang-format off */
 static const cli_option orbit_opts[] = {
-    {.name = "param", .kind = CLI_STRING, .offset = O(param), .flags = CLI_HIDDEN},
+    {.name = "param", .kind = CLI_STRING, .offset = O(param), .label = "--param P",
+     .flags = CLI_REQUIRED,
+     .help = "speed, backlash, damping, bearing-clearance (as sweep's); for an\n"
+             "SDOF config: omega, force-amp, zeta, stiff-amp"},
     {.name = "value", .kind = CLI_REAL, .offset = O(value), .min = -HUGE_VAL, .max = HUGE_VAL,
-     .flags = CLI_HIDDEN},
+     .label = "--value V", .flags = CLI_REQUIRED, .help = "the parameter's value"},
     {.name = "transient-periods", .kind = CLI_INT, .offset = O(transient), .min = 0, .max = 1e9,
      .label = "--transient-periods N", .help = "mesh periods discarded first (default 300)"},
     {.name = "omega", .kind = CLI_REAL, .offset = O(omega), .min = -HUGE_VAL, .max = HUGE_VAL,
@@ -64,10 +67,7 @@ static const cli_command orbit_cmd = {
     CLI_TABLE(orbit_opts),
     .expected = "expected CONFIG, --param and --value",
     .width = 23,
-    .synopsis = "usage: gearrig orbit CONFIG --param speed|backlash|damping|bearing-clearance\n"
-                "                     (an SDOF config: --param omega|force-amp|zeta|stiff-amp)\n"
-                "                     --value V [--omega W] [--transient-periods N] [--periods N]\n"
-                "                     [--per-period M] [-o DIR] [--json]\n",
+    .operands = "CONFIG",
     .about = "The steady motion of the dimensionless gear model at one parameter value: time\n"
              "history, phase portrait, Poincare map and spectrum of the DTE (delta / b_c), as CSV\n"
              "(orbit.csv, poincare.csv, spectrum.csv) and plots (*.png, *.svg) in DIR.\n",
@@ -135,19 +135,8 @@ cmd_orbit(int argc, char **argv)
     if (gr_gearsys_model_load_at(argv[first], which, !o.hold_torque, o.omega, o.value, &m, &at)
         != GR_OK)
         return cli_model_fail("orbit", at);
-    gr_orbit r = {0};
-    gr_class cls = {0};
-    char title[256];
-    gr_orbit_out_title(&m, which, o.value, title, sizeof title);
-    gr_orbit_out_info in = {m.gs.name, o.param, o.dir,
-                            title,     o.value, gr_gearsys_get(&m.g, GR_GEARSYS_SPEED),
-                            o.periods};
-    int rc = gr_orbit_run(&m, o.transient, o.periods, o.per, &r, &cls);
-    if (rc == GR_OK)
-        rc = gr_orbit_out_files(o.dir, title, &m.sys, &r);
-    if (rc == GR_OK)
-        rc = gr_orbit_out_summary(stdout, o.json, &in, &r, &cls);
-    gr_orbit_free(&r);
+    int rc = gr_orbit_out_command(&m, which, o.param, o.value, o.dir, o.json, o.transient,
+                                  o.periods, o.per);
     gr_gearsys_model_free(&m);
     return rc == GR_OK ? CLI_EXIT_OK : cli_fail();
 }

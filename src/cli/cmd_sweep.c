@@ -6,14 +6,14 @@
  * Lyapunov exponent estimated (lyapunov.h). The base point is the config's [operating]
  * point (Table 4: damping 0.05, backlash 40 um, bearing clearance 20 um, 382 N*m), with
  * Omega from its speed unless --omega sets it (Tables 5-7 fix Omega). This file parses and
- * checks the options; the journal is opened by gearsys.h, the outputs are sweep_out.h's.
+ * checks the options; the run and its outputs are sweep_job.h's.
  */
 #include "cli.h"
 #include "options.h"
 
 #include "gearrig/error.h"
-#include "gearrig/progress.h"
 #include "gearrig/sdof_out.h"
+#include "gearrig/sweep_job.h"
 #include "gearrig/sweep_out.h"
 
 #include <math.h>
@@ -43,17 +43,18 @@ typedef struct {
 /* clang-format off */
 static const cli_option sweep_opts[] = {
     {.name = "param", .kind = CLI_STRING, .offset = O(param), .label = "--param P",
+     .flags = CLI_REQUIRED,
      .help = "speed (Omega = w_mesh / w_n), backlash (b / b_c),\n"
              "damping (zeta), bearing-clearance (b_b / b_c); b_c = 10 um;\n"
              "for an SDOF config ([model] kind = sdof): omega, force-amp,\n"
              "zeta, stiff-amp"},
     {.name = "from", .kind = CLI_REAL, .offset = O(from), .min = -HUGE_VAL, .max = HUGE_VAL,
-     .label = "--from A --to B",
+     .label = "--from A --to B", .flags = CLI_REQUIRED,
      .help = "the range, A <= B (--direction down sweeps from B to A)"},
     {.name = "to", .kind = CLI_REAL, .offset = O(to), .min = -HUGE_VAL, .max = HUGE_VAL,
      .flags = CLI_HIDDEN},
     {.name = "steps", .kind = CLI_INT, .offset = O(steps), .min = 1, .max = SWEEP_STEPS_MAX,
-     .label = "--steps N", .help = "parameter values, 1 to 1000000"},
+     .label = "--steps N", .flags = CLI_REQUIRED, .help = "parameter values, 1 to 1000000"},
     {.name = "omega", .kind = CLI_REAL, .offset = O(omega), .min = -HUGE_VAL, .max = HUGE_VAL,
      .label = "--omega W", .help = "Omega of the base point (default: [operating] speed_rpm;\n"
                                    "not with --param speed)"},
@@ -116,26 +117,15 @@ static const cli_command sweep_cmd = {
     CLI_TABLE(sweep_opts),
     .expected = "expected CONFIG, --param, --from, --to and --steps",
     .width = 21,
-    .synopsis =
-        "usage: gearrig sweep CONFIG --param speed|backlash|damping|bearing-clearance\n"
-        "                     (an SDOF config: --param omega|force-amp|zeta|stiff-amp)\n"
-        "                     --from A --to B --steps N [--omega W] [--direction up|down|both]\n"
-        "                     [--transient-periods N] [--sample-periods M] [--lyapunov]\n"
-        "                     [--lyapunov-periods N] [--floquet] [--threads T] [--chains C]\n"
-        "                     [--csv FILE] [--points FILE] [--json] [--allow-failed]\n",
+    .operands = "CONFIG",
     .about = "Bifurcation data of the dimensionless gear model (Eqs. 14-15): for each value of\n"
              "the parameter, the motion after a transient, sampled once per mesh period, its\n"
-             "class (period-n up to 16, quasi-periodic, chaotic) and, with --lyapunov, its\n"
-             "largest Lyapunov exponent per unit of dimensionless time and per mesh period.\n"
+             "class (period-n up to 16, quasi-periodic, chaotic; with --lyapunov a clearly\n"
+             "negative exponent is periodic or unresolved, never quasi-periodic) and, with\n"
+             "--lyapunov, its largest Lyapunov exponent per unit of dimensionless time and per\n"
+             "mesh period.\n"
              "Each point continues from its neighbour's final state, within its chain.\n",
 };
-
-static void
-warn_full_disk(const char *msg, void *ctx)
-{
-    (void)ctx;
-    cli_warn("%s", msg);
-}
 
 /* The checks of the options among themselves: CLI_OPTS_GO, or the exit status. */
 static int
@@ -208,21 +198,23 @@ open_model(const options *o, const char *config, gr_gearsys_param which, const g
 
 /* What the run's end says on stderr, and the exit status: the outputs keep the failed
  * points; the status tells a script or CI that the sweep is incomplete (rank 0 alone
- * speaks under MPI). A torus has lambda_max = 0: a quasi-periodic point contracting beyond
- * the chaotic side's bar is flagged (sweep_out.h), its class kept as docs/sweeps.md gives. */
+ * speaks under MPI). Unresolved points (clearly contracting, no period found) are counted in
+ * a one-line note (sweep_out.h). */
 static int
-finish(const options *o, const gr_sweep_out_info *in, const gr_sweep *s, int rc, bool writer)
+finish(const options *o, const gr_sweep_job_end *end, int rc)
 {
-    int status = rc == GR_OK ? CLI_EXIT_OK : cli_fail();
-    char msg[4096];
-    if (status == CLI_EXIT_OK && gr_sweep_out_failed(in, s, msg, sizeof msg)) {
-        if (writer)
-            cli_print_message(o->allow_failed ? "gearrig: warning: " : "gearrig: ", msg);
+    if (rc != GR_OK)
+        return cli_fail();
+    int status = CLI_EXIT_OK;
+    if (end->failed) {
+        if (end->writer)
+            cli_print_message(o->allow_failed ? "gearrig: warning: " : "gearrig: ",
+                              end->failed_msg);
         if (!o->allow_failed)
             status = CLI_EXIT_FAIL;
     }
-    if (status == CLI_EXIT_OK && gr_sweep_out_contracting(in, s, msg, sizeof msg) && writer)
-        cli_warn("%s", msg);
+    if (status == CLI_EXIT_OK && end->unresolved && end->writer)
+        cli_warn("%s", end->unresolved_msg);
     return status;
 }
 
@@ -245,8 +237,10 @@ sdof_sweep(const options *o, const char *config, gr_sweep_cfg *cfg)
     gr_sweep_out_info in;
     bool usage = false;
     int rc = gr_sdof_out_sweep(&so, cfg, &m, &s, &in, &usage);
-    int st = usage ? cli_usage_error("sweep", "%s", gr_error_msg())
-                   : finish(o, &in, &s, rc, gr_sweep_mpi_rank() == 0);
+    gr_sweep_job_end end;
+    if (!usage)
+        gr_sweep_job_end_of(rc, &in, &s, &end);
+    int st = usage ? cli_usage_error("sweep", "%s", gr_error_msg()) : finish(o, &end, rc);
     gr_sweep_free(&s);
     return st;
 }
@@ -268,7 +262,6 @@ sweep_main(int argc, char **argv)
         return st;
     static const gr_sweep_dir directions[] = {GR_SWEEP_UP, GR_SWEEP_DOWN, GR_SWEEP_BOTH};
     bool lyap = o.lyap || o.lyap_periods >= 0; /* --lyapunov-periods implies --lyapunov */
-    double y0[GR_DYN_NSTATE];
     gr_sweep_cfg cfg = {
         .from = o.from,
         .to = o.to,
@@ -279,7 +272,6 @@ sweep_main(int argc, char **argv)
         .lyapunov = lyap,
         .lyap = {.periods = o.lyap_periods < 0 ? 0 : o.lyap_periods},
         .threads = (int)o.threads,
-        .y0 = y0,
         .floquet = o.floquet,
         .continue_from = o.from_transient ? GR_CONTINUE_TRANSIENT : GR_CONTINUE_SAMPLES,
     };
@@ -295,45 +287,18 @@ sweep_main(int argc, char **argv)
     gr_gearsys_model m;
     if ((st = open_model(&o, config, which, &cfg, &m)) != CLI_OPTS_GO)
         return st;
-    gr_gearsys_start(&m.g, y0);
-    gr_progress prog; /* on a terminal only, every point */
-    gr_progress_start(&prog, isatty(STDERR_FILENO) ? stderr : NULL, 0.0, 0.0);
-    cfg.progress = gr_sweep_out_progress;
-    cfg.progress_ctx = &prog;
-    int rc = GR_OK;
-    char jpath[4096];
-    gr_sweep_journal *jr = NULL;
-    if (o.journal
-        && !(jr = gr_gearsys_model_journal_open(&m, config, !o.hold_torque, o.journal, &cfg, jpath,
-                                                sizeof jpath)))
-        rc = GR_EIO;
-    else if (jr && gr_sweep_journal_resumed(jr) && prog.f) {
-        char said[4200];
-        snprintf(said, sizeof said, "%zu points resumed from %s", gr_sweep_journal_resumed(jr),
-                 jpath);
-        cli_print_message("sweep: ", said);
-    }
-    gr_sweep s = {0};
-    if (rc == GR_OK)
-        rc = gr_sweep_run(&m.sys, &m.g, &cfg, &s);
-    /* With MPI every rank holds the whole sweep: rank 0 alone writes. */
-    bool writer = gr_sweep_mpi_rank() == 0;
-    gr_sweep_out_files files = {.journal = jr,
-                                .csv = writer ? o.csv : NULL,
-                                .points = writer ? o.points : NULL,
-                                .base = &m.g,
-                                .wait_max_s = GR_SWEEP_OUT_FULL_DISK_WAIT_S,
-                                .warn = warn_full_disk};
-    rc = gr_sweep_out_write(&files, &s, rc);
-    gr_sweep_out_info in = {m.gs.name, config, o.param, which, &m.g, gr_dynamics_wn(&m.p),
-                            o.from,    o.to,   o.steps};
-    bool on_stdout = o.json || gr_outfile_is_stdout(o.csv) || gr_outfile_is_stdout(o.points);
-    if (rc == GR_OK && writer && o.json)
-        rc = gr_sweep_out_json(stdout, &in, &s);
-    else if (rc == GR_OK && writer && !on_stdout) /* stdout holds a CSV alone */
-        gr_sweep_out_table(stdout, &in, &s);
-    st = finish(&o, &in, &s, rc, writer);
-    gr_sweep_free(&s);
+    gr_sweep_job job = {.config = config,
+                        .param = o.param,
+                        .which = which,
+                        .hold_power = !o.hold_torque,
+                        .csv = o.csv,
+                        .points = o.points,
+                        .journal = o.journal,
+                        .json = o.json,
+                        .progress = isatty(STDERR_FILENO) ? stderr : NULL, /* a terminal only */
+                        .say = cli_print_message};
+    gr_sweep_job_end end;
+    st = finish(&o, &end, gr_sweep_job_run(&job, &m, &cfg, &end));
     gr_gearsys_model_free(&m);
     return st;
 }
