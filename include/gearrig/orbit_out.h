@@ -25,6 +25,25 @@ int gr_orbit_out_spectrum(const gr_orbit *o, double **amp, double **order, size_
 void gr_orbit_out_title(const gr_gearsys_model *m, gr_gearsys_param which, double value,
                         char *title, size_t cap);
 
+/* spectrum.csv into dir: mesh_order (or excitation order) and the amplitude column named
+ * amp_column. */
+int gr_orbit_out_spectrum_csv(const char *dir, const char *amp_column, const double *order,
+                              const double *amp, size_t nbins);
+
+/* The words of an orbit's figures: the series name, the value and rate axes, the spectrum's
+ * series, its order axis and its amplitude axis. */
+typedef struct {
+    const char *name, *value, *rate, *spectrum, *order, *amp;
+} gr_orbit_out_labels;
+
+/* The figures time (the last 8 periods at most), phase (the trajectory with the Poincare
+ * points), poincare and spectrum (orders 0 to 4, floored at 1e-12) into dir, as PNG and SVG.
+ * The Poincare points are pk[k * stride] and pk[k * stride + 1], k < o->nper; the gear
+ * orbit's are o->poincare with GR_ORBIT_PSTRIDE. */
+int gr_orbit_out_plots(const char *dir, const char *title, const gr_orbit_out_labels *l,
+                       const gr_orbit *o, const double *pk, size_t stride, const double *order,
+                       const double *spec, size_t nbins);
+
 /* The three CSVs and the figures into dir (an existing folder); state_names heads the
  * states of poincare.csv. */
 int gr_orbit_out_files(const char *dir, const char *title, const gr_system *sys, const gr_orbit *o);

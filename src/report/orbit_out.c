@@ -47,6 +47,21 @@ gr_orbit_out_title(const gr_gearsys_model *m, gr_gearsys_param which, double val
                  value, gr_gearsys_get(&m->g, GR_GEARSYS_SPEED));
 }
 
+int
+gr_orbit_out_spectrum_csv(const char *dir, const char *amp_column, const double *order,
+                          const double *amp, size_t nbins)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/spectrum.csv", dir);
+    gr_outfile *f = gr_outfile_open(path);
+    if (!f)
+        return GR_EIO;
+    fprintf(gr_outfile_stream(f), "mesh_order,%s\n", amp_column);
+    for (size_t k = 0; k < nbins; k++)
+        fprintf(gr_outfile_stream(f), "%.17g,%.17g\n", order[k], amp[k]);
+    return gr_outfile_commit(f);
+}
+
 static int
 write_csvs(const char *dir, const gr_system *sys, const gr_orbit *o, const double *order,
            const double *spec, size_t nbins)
@@ -77,15 +92,8 @@ write_csvs(const char *dir, const gr_system *sys, const gr_orbit *o, const doubl
         }
         rc = gr_outfile_commit(f);
     }
-    snprintf(path, sizeof path, "%s/spectrum.csv", dir);
-    if (rc == GR_OK && !(f = gr_outfile_open(path)))
-        rc = GR_EIO;
-    if (rc == GR_OK) {
-        fprintf(gr_outfile_stream(f), "mesh_order,dte_bar_amp_peak\n");
-        for (size_t k = 0; k < nbins; k++)
-            fprintf(gr_outfile_stream(f), "%.17g,%.17g\n", order[k], spec[k]);
-        rc = gr_outfile_commit(f);
-    }
+    if (rc == GR_OK)
+        rc = gr_orbit_out_spectrum_csv(dir, "dte_bar_amp_peak", order, spec, nbins);
     return rc;
 }
 
@@ -100,7 +108,8 @@ plot(const char *dir, const char *name, const gr_plot_cfg *c, const gr_plot_seri
 
 /* The phase portrait with the Poincare points on it, and the Poincare map alone. */
 static int
-phase_plots(const char *dir, gr_plot_cfg *c, const gr_orbit *o)
+phase_plots(const char *dir, gr_plot_cfg *c, const gr_orbit_out_labels *l, const gr_orbit *o,
+            const double *pk, size_t stride)
 {
     double *px = malloc(o->nper * sizeof *px), *py = malloc(o->nper * sizeof *py);
     if (!px || !py) {
@@ -109,13 +118,13 @@ phase_plots(const char *dir, gr_plot_cfg *c, const gr_orbit *o)
         return gr_error(GR_ENOMEM, "out of memory: '%s'", "orbit");
     }
     for (size_t k = 0; k < o->nper; k++) {
-        px[k] = o->poincare[k * GR_ORBIT_PSTRIDE];
-        py[k] = o->poincare[k * GR_ORBIT_PSTRIDE + 1];
+        px[k] = pk[k * stride];
+        py[k] = pk[k * stride + 1];
     }
     gr_plot_series pmap[2] = {{o->dte, o->rate, o->n, "trajectory", false},
                               {px, py, o->nper, "Poincare points", true}};
-    c->xlabel = "DTE delta / b_c";
-    c->ylabel = "DTE rate d(delta / b_c) / d tau";
+    c->xlabel = l->value;
+    c->ylabel = l->rate;
     int rc = plot(dir, "phase", c, pmap, 2);
     if (rc == GR_OK && o->nper >= 2)
         rc = plot(dir, "poincare", c, pmap + 1, 1);
@@ -124,22 +133,23 @@ phase_plots(const char *dir, gr_plot_cfg *c, const gr_orbit *o)
     return rc;
 }
 
-static int
-plots(const char *dir, const char *title, const gr_orbit *o, const double *order,
-      const double *spec, size_t nbins)
+int
+gr_orbit_out_plots(const char *dir, const char *title, const gr_orbit_out_labels *l,
+                   const gr_orbit *o, const double *pk, size_t stride, const double *order,
+                   const double *spec, size_t nbins)
 {
     size_t show = o->n < 8 * (o->n / o->nper) ? o->n : 8 * (o->n / o->nper);
-    gr_plot_series hist = {o->tau + (o->n - show), o->dte + (o->n - show), show, "DTE", false};
+    gr_plot_series hist = {o->tau + (o->n - show), o->dte + (o->n - show), show, l->name, false};
     gr_plot_cfg c = {.title = title,
                      .xlabel = "dimensionless time tau = w_n t",
-                     .ylabel = "DTE delta / b_c",
+                     .ylabel = l->value,
                      .xmin = NAN,
                      .xmax = NAN,
                      .ymin = NAN,
                      .ymax = NAN};
     int rc = plot(dir, "time", &c, &hist, 1);
     if (rc == GR_OK)
-        rc = phase_plots(dir, &c, o);
+        rc = phase_plots(dir, &c, l, o, pk, stride);
     double *sp = rc == GR_OK ? malloc(nbins * sizeof *sp) : NULL;
     if (rc != GR_OK || !sp) {
         free(sp);
@@ -147,9 +157,9 @@ plots(const char *dir, const char *title, const gr_orbit *o, const double *order
     }
     for (size_t k = 0; k < nbins; k++)
         sp[k] = fmax(spec[k], 1e-12);
-    gr_plot_series s = {order, sp, nbins, "DTE spectrum", false};
-    c.xlabel = "frequency / mesh frequency";
-    c.ylabel = "DTE amplitude, peak [b_c]";
+    gr_plot_series s = {order, sp, nbins, l->spectrum, false};
+    c.xlabel = l->order;
+    c.ylabel = l->amp;
     c.logy = true;
     c.xmax = 4.0;
     c.xmin = 0.0;
@@ -157,6 +167,16 @@ plots(const char *dir, const char *title, const gr_orbit *o, const double *order
     free(sp);
     return rc;
 }
+
+/* The gear orbit's words on its figures. */
+static const gr_orbit_out_labels gear_labels = {
+    .name = "DTE",
+    .value = "DTE delta / b_c",
+    .rate = "DTE rate d(delta / b_c) / d tau",
+    .spectrum = "DTE spectrum",
+    .order = "frequency / mesh frequency",
+    .amp = "DTE amplitude, peak [b_c]",
+};
 
 int
 gr_orbit_out_files(const char *dir, const char *title, const gr_system *sys, const gr_orbit *o)
@@ -167,7 +187,8 @@ gr_orbit_out_files(const char *dir, const char *title, const gr_system *sys, con
     if (rc == GR_OK)
         rc = write_csvs(dir, sys, o, order, spec, nbins);
     if (rc == GR_OK)
-        rc = plots(dir, title, o, order, spec, nbins);
+        rc = gr_orbit_out_plots(dir, title, &gear_labels, o, o->poincare, GR_ORBIT_PSTRIDE, order,
+                                spec, nbins);
     free(spec);
     free(order);
     return rc;

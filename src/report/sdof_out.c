@@ -280,76 +280,20 @@ orbit_csvs(const char *dir, const gr_orbit *o, const double *pk, const double *o
             fprintf(gr_outfile_stream(f), "%zu,%.17g,%.17g\n", k, pk[2 * k], pk[2 * k + 1]);
         rc = gr_outfile_commit(f);
     }
-    snprintf(path, sizeof path, "%s/spectrum.csv", dir);
-    if (rc == GR_OK && !(f = gr_outfile_open(path)))
-        rc = GR_EIO;
-    if (rc == GR_OK) {
-        fprintf(gr_outfile_stream(f), "mesh_order,x_bar_amp_peak\n");
-        for (size_t k = 0; k < nbins; k++)
-            fprintf(gr_outfile_stream(f), "%.17g,%.17g\n", order[k], spec[k]);
-        rc = gr_outfile_commit(f);
-    }
+    if (rc == GR_OK)
+        rc = gr_orbit_out_spectrum_csv(dir, "x_bar_amp_peak", order, spec, nbins);
     return rc;
 }
 
-static int
-plot_one(const char *dir, const char *name, const gr_plot_cfg *c, const gr_plot_series *s, size_t n)
-{
-    char png[4096], svg[4096];
-    snprintf(png, sizeof png, "%s/%s.png", dir, name);
-    snprintf(svg, sizeof svg, "%s/%s.svg", dir, name);
-    return gr_plot_lines(png, svg, c, s, n);
-}
-
-/* The figures of the gear orbit's kinds: the last 8 periods, the phase portrait with the
- * Poincare points, the Poincare map, the spectrum to order 4 (floored at 1e-12). */
-static int
-orbit_plots(const char *dir, const char *title, const gr_orbit *o, const double *pk,
-            const double *order, const double *spec, size_t nbins)
-{
-    size_t per = o->per_period, show = o->n < 8 * per ? o->n : 8 * per;
-    gr_plot_series hist = {o->tau + (o->n - show), o->dte + (o->n - show), show, "x", false};
-    gr_plot_cfg c = {.title = title,
-                     .xlabel = "dimensionless time tau = w_n t",
-                     .ylabel = "x / (half backlash)",
-                     .xmin = NAN,
-                     .xmax = NAN,
-                     .ymin = NAN,
-                     .ymax = NAN};
-    int rc = plot_one(dir, "time", &c, &hist, 1);
-    double *px = malloc(o->nper * sizeof *px), *py = malloc(o->nper * sizeof *py);
-    double *sp = malloc(nbins * sizeof *sp);
-    if (rc == GR_OK && (!px || !py || !sp))
-        rc = gr_error(GR_ENOMEM, "out of memory: '%s'", "orbit");
-    if (rc == GR_OK) {
-        for (size_t k = 0; k < o->nper; k++) {
-            px[k] = pk[2 * k];
-            py[k] = pk[2 * k + 1];
-        }
-        gr_plot_series pmap[2] = {{o->dte, o->rate, o->n, "trajectory", false},
-                                  {px, py, o->nper, "Poincare points", true}};
-        c.xlabel = "x / (half backlash)";
-        c.ylabel = "dx / d tau";
-        rc = plot_one(dir, "phase", &c, pmap, 2);
-        if (rc == GR_OK && o->nper >= 2)
-            rc = plot_one(dir, "poincare", &c, pmap + 1, 1);
-    }
-    if (rc == GR_OK) {
-        for (size_t k = 0; k < nbins; k++)
-            sp[k] = fmax(spec[k], 1e-12);
-        gr_plot_series s = {order, sp, nbins, "x spectrum", false};
-        c.xlabel = "frequency / excitation frequency";
-        c.ylabel = "x amplitude, peak [half backlash]";
-        c.logy = true;
-        c.xmin = 0.0;
-        c.xmax = 4.0;
-        rc = plot_one(dir, "spectrum", &c, &s, 1);
-    }
-    free(px);
-    free(py);
-    free(sp);
-    return rc;
-}
+/* The SDOF orbit's words on the gear orbit's figures (orbit_out.h). */
+static const gr_orbit_out_labels sdof_labels = {
+    .name = "x",
+    .value = "x / (half backlash)",
+    .rate = "dx / d tau",
+    .spectrum = "x spectrum",
+    .order = "frequency / excitation frequency",
+    .amp = "x amplitude, peak [half backlash]",
+};
 
 static int
 orbit_summary(const gr_sdof_orbit_opts *op, const gr_sdof_model *m, const char *title,
@@ -435,7 +379,7 @@ gr_sdof_out_orbit(const gr_sdof_orbit_opts *op, bool *usage)
     if (rc == GR_OK)
         rc = orbit_csvs(op->dir, &o, pk, order, spec, nbins);
     if (rc == GR_OK)
-        rc = orbit_plots(op->dir, title, &o, pk, order, spec, nbins);
+        rc = gr_orbit_out_plots(op->dir, title, &sdof_labels, &o, pk, 2, order, spec, nbins);
     if (rc == GR_OK)
         rc = orbit_summary(op, &m, title, &o, &cls, me);
     gr_poincare_free(&pts);
