@@ -1826,6 +1826,12 @@ parse_samples(const gr_sweep_journal *jr, cursor *c, gr_sweep_point *pt, bool re
         return false;
     if (count == 0)
         return true;
+    /* Every value takes two characters of the line at least (a digit and a space): a count
+     * the rest of the line cannot hold is refused before its memory is asked for (a
+     * fuzzer's finding: 88888888 samples claimed in a 38-byte journal). */
+    const size_t room = strlen(c->s) / 2;
+    if ((size_t)count > room / (n ? n : 1))
+        return false;
     gr_poincare *p = &pt->samples;
     p->t_first = next_double(c);
     p->period = next_double(c);
